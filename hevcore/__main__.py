@@ -1,0 +1,65 @@
+"""The command line: ``python -m hevcore <command> ...``.
+
+Each command lives beside the code it drives and exposes ``configure(parser)`` and ``run(args) -> int``.
+Errors caused by input (``HevcoreError``) end the program with a one-line message and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+from hevcore.errors import HevcoreError
+
+COMMANDS = {
+    "cycles": ("hevcore.cycles.command", "list the built-in drive cycles or validate a log"),
+    "solve": ("hevcore.dp.command", "solve the optimal energy management of one trip"),
+    "av": ("hevcore.av.command", "build the automated-vehicle twin of one trip"),
+    "study": ("hevcore.analysis.command", "sweep motor sizes over the trip library"),
+    "bench": ("hevcore.dp.benchmark", "time the dynamic programme on the reference problem"),
+}
+
+
+class CommandParser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line on stderr and exit status 2."""
+
+    def error(self, message: str) -> None:
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
+def _usage() -> str:
+    lines = ["usage: python -m hevcore <command> [options]", "", "commands:"]
+    lines += [f"  {name:8s} {help_text}" for name, (_, help_text) in COMMANDS.items()]
+    lines += ["", "python -m hevcore <command> --help shows a command's options."]
+    return "\n".join(lines)
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Run the command named by ``argv[0]`` with the remaining arguments; return the exit status."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if not argv or argv[0] in ("-h", "--help"):
+        print(_usage())
+        return 0 if argv else 2
+    name, rest = argv[0], argv[1:]
+    if name not in COMMANDS:
+        print(f"python -m hevcore: error: unknown command {name!r}; choose from {', '.join(COMMANDS)}",
+              file=sys.stderr)
+        return 2
+    module_name, help_text = COMMANDS[name]
+    module = importlib.import_module(module_name)
+    parser = CommandParser(prog=f"python -m hevcore {name}", description=help_text)
+    module.configure(parser)
+    args = parser.parse_args(rest)
+    try:
+        return int(module.run(args) or 0)
+    except HevcoreError as exc:
+        print(f"error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,17 @@
+"""Exceptions the library raises for bad input; the command line and the app show their message, not a traceback."""
+
+
+class HevcoreError(Exception):
+    """Base class of every error caused by the user's input or data rather than by a bug."""
+
+
+class ComponentError(HevcoreError):
+    """A component parameter file is missing, malformed or physically impossible."""
+
+
+class CycleError(HevcoreError):
+    """A drive cycle or a user's log cannot be used; the message says where and what to fix."""
+
+
+class InfeasibleError(HevcoreError):
+    """The powertrain cannot follow the requested trace within its limits."""
