@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Iterable
 
 import numpy as np
 
@@ -53,21 +54,40 @@ def cycle_statistics(speed_mps: np.ndarray) -> CycleStatistics:
     -------
     CycleStatistics
     """
-    v = np.asarray(speed_mps, dtype=float)
-    duration_s = float(v.size - 1)
-    distance_m = float(np.sum(0.5 * (v[1:] + v[:-1])))
-    accel = np.diff(v)
+    return pooled_statistics([speed_mps])
+
+
+def pooled_statistics(traces: Iterable[np.ndarray]) -> CycleStatistics:
+    """Statistics of several speed traces taken together, as if driven one after another without the joins.
+
+    Every second and every step of every trace weighs the same, so a long trip counts more than a short one
+    (the figures are not means of per-trace figures).
+
+    Parameters
+    ----------
+    traces : iterable of ndarray
+        Speed traces, m/s, one sample per second each.
+
+    Returns
+    -------
+    CycleStatistics
+    """
+    speeds = [np.asarray(v, dtype=float) for v in traces]
+    samples = np.concatenate(speeds)
+    duration_s = float(sum(v.size - 1 for v in speeds))
+    distance_m = float(sum(np.sum(0.5 * (v[1:] + v[:-1])) for v in speeds))
+    accel = np.concatenate([np.diff(v) for v in speeds])
     positive = accel[accel > ACCEL_THRESHOLD_MPS2]
     negative = accel[accel < -ACCEL_THRESHOLD_MPS2]
-    stops = int(np.count_nonzero((v[:-1] > 0) & (v[1:] == 0)))
+    stops = sum(int(np.count_nonzero((v[:-1] > 0) & (v[1:] == 0))) for v in speeds)
     distance_km = distance_m / 1000.0
     return CycleStatistics(
         duration_s=duration_s,
         distance_km=distance_km,
         mean_speed_kmh=3.6 * distance_m / duration_s if duration_s > 0 else 0.0,
-        max_speed_kmh=3.6 * float(v.max()),
+        max_speed_kmh=3.6 * float(samples.max()),
         mean_accel_mps2=float(positive.mean()) if positive.size else 0.0,
         mean_decel_mps2=float(-negative.mean()) if negative.size else 0.0,
         stops_per_km=stops / distance_km if distance_km > 0 else 0.0,
-        idle_share=float(np.count_nonzero(v == 0)) / v.size,
+        idle_share=float(np.count_nonzero(samples == 0)) / samples.size,
     )
