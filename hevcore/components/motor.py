@@ -1,0 +1,201 @@
+"""Electric machines (motor plus inverter): torque curves and a calibrated loss model (study Sec. II, eq. 13).
+
+Loss model, per machine of peak power P, peak torque T_pk and base speed w_b = P / T_pk::
+
+    L(w, T) = s P [c_cu (T / T_pk)^2 + c_fe (w / w_b)^1.5 + c_w (w / w_b)^3 + c_0]
+
+copper, iron, windage and a constant inverter loss, with shares c_* common to all machines (data/components/
+motor.toml) and a factor s per machine set so that the best motoring efficiency over the machine's operating
+envelope equals its published peak. Electric power is P_m = T w + L (motoring and generating alike), which is
+the study's P_m = T w eta^(-sgn T) with eta = T w / (T w + L) when motoring and 1 - L / |T w| when generating;
+P_m = 0 at zero torque.
+
+Other sizes follow the study's rule (5 kW from the 8 kW map, 20 kW from the 12 kW map): torque and losses scale with
+power at unchanged speeds, so efficiency at the same fraction of peak torque is unchanged. Any size is scaled from
+the largest measured machine not above it, or from the smallest one.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from functools import lru_cache
+from pathlib import Path
+
+import numpy as np
+
+from hevcore.components.parameter_file import ParameterFile
+from hevcore.components.torque_converter import RPM
+from hevcore.errors import ComponentError
+
+
+@dataclass(frozen=True)
+class LossShares:
+    """Relative loss components at base speed and peak torque (dimensionless)."""
+
+    copper: float
+    iron: float
+    windage: float
+    inverter: float
+
+
+@dataclass(frozen=True)
+class ElectricMachine:
+    """A motor-inverter with its torque curve and losses.
+
+    Attributes
+    ----------
+    name : str
+    peak_power_w, peak_torque_nm : float
+    max_speed_radps : float
+    peak_efficiency : float
+        Best motoring efficiency (motor and inverter).
+    rotor_inertia_kgm2 : float
+    shares : LossShares
+    loss_scale : float
+        The calibrated factor s of the loss model.
+    reference_kw : float
+        Peak power of the measured machine this one is scaled from (its own for a measured machine), kW.
+    """
+
+    name: str
+    peak_power_w: float
+    peak_torque_nm: float
+    max_speed_radps: float
+    peak_efficiency: float
+    rotor_inertia_kgm2: float
+    shares: LossShares
+    loss_scale: float
+    reference_kw: float
+
+    @property
+    def power_kw(self) -> float:
+        return self.peak_power_w / 1000.0
+
+    @property
+    def base_speed_radps(self) -> float:
+        return self.peak_power_w / self.peak_torque_nm
+
+    def max_torque_nm(self, speed_radps):
+        """Largest motoring torque at a speed, N m: peak torque, then peak power, zero above maximum speed."""
+        w = np.abs(np.asarray(speed_radps, dtype=float))
+        with np.errstate(divide="ignore"):
+            torque = np.minimum(self.peak_torque_nm, self.peak_power_w / w)
+        return np.where(w <= self.max_speed_radps, torque, 0.0)
+
+    def min_torque_nm(self, speed_radps):
+        """Largest generating torque (negative), N m; the limits mirror."""
+        return -self.max_torque_nm(speed_radps)
+
+    def speed_loss_w(self, speed_radps):
+        """Losses that depend on speed only (iron, windage, inverter), W."""
+        w = np.abs(np.asarray(speed_radps, dtype=float)) / self.base_speed_radps
+        c = self.shares
+        return self.loss_scale * self.peak_power_w * (c.iron * w**1.5 + c.windage * w**3 + c.inverter)
+
+    @property
+    def copper_loss_w_per_nm2(self) -> float:
+        """Copper loss per squared newton metre, W / (N m)^2."""
+        return self.loss_scale * self.peak_power_w * self.shares.copper / self.peak_torque_nm**2
+
+    def loss_w(self, speed_radps, torque_nm):
+        """Motor and inverter losses L(w, T), W."""
+        return self.speed_loss_w(speed_radps) + self.copper_loss_w_per_nm2 * np.asarray(torque_nm, dtype=float)**2
+
+    def electric_power_w(self, speed_radps, torque_nm):
+        """Electric power at the inverter terminals, P_m = T w eta^(-sgn T) (eq. 13), W; negative when generating.
+
+        Speed-only losses are computed on ``speed_radps`` before broadcasting, which keeps large tables cheap.
+        """
+        w = np.asarray(speed_radps, dtype=float)
+        torque = np.asarray(torque_nm, dtype=float)
+        power = torque * (w + self.copper_loss_w_per_nm2 * torque) + self.speed_loss_w(w)
+        power[torque == 0.0] = 0.0
+        return power
+
+    def efficiency(self, speed_radps, torque_nm):
+        """Efficiency eta_m(w, T): mechanical out over electrical in when motoring, the reverse when generating.
+
+        Between 0 and 1; nan where no power is converted (zero speed or torque).
+        """
+        mech = np.asarray(speed_radps, dtype=float) * np.asarray(torque_nm, dtype=float)
+        loss = self.loss_w(speed_radps, torque_nm)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            eta = np.where(mech > 0, mech / (mech + loss), 1.0 - loss / np.abs(mech))
+        return np.where(mech == 0, np.nan, np.clip(eta, 0.0, 1.0))
+
+    def scaled(self, power_kw: float) -> "ElectricMachine":
+        """This machine scaled to another peak power by the study's rule (torque and losses with power)."""
+        factor = power_kw / self.power_kw
+        return replace(self, name=f"{power_kw:g} kW, scaled from the {self.reference_kw:g} kW {self.name}",
+                       peak_power_w=self.peak_power_w * factor, peak_torque_nm=self.peak_torque_nm * factor,
+                       rotor_inertia_kgm2=self.rotor_inertia_kgm2 * factor)
+
+
+def loss_scale_for_peak_efficiency(peak_power_w: float, peak_torque_nm: float, max_speed_radps: float,
+                                   shares: LossShares, peak_efficiency: float) -> float:
+    """The loss factor s that makes the best motoring efficiency over the envelope equal ``peak_efficiency``.
+
+    With L = s P g(w, T), efficiency is 1 / (1 + s P g / (T w)); at each speed g / (T w) is least where copper
+    loss equals the speed-dependent losses, or at the torque limit if that comes first.
+    """
+    base = peak_power_w / peak_torque_nm
+    w = np.linspace(1e-3, max_speed_radps, 20001)
+    t_max = np.minimum(1.0, base / w)
+    fixed = shares.iron * (w / base) ** 1.5 + shares.windage * (w / base) ** 3 + shares.inverter
+    t_best = np.minimum(np.sqrt(fixed / shares.copper), t_max)
+    ratio = (shares.copper * t_best**2 + fixed) / (t_best * w / base)
+    return (1.0 / peak_efficiency - 1.0) / float(ratio.min())
+
+
+@dataclass(frozen=True)
+class MachineLibrary:
+    """The measured machines and the sizes the study considers."""
+
+    measured: tuple[ElectricMachine, ...]
+    study_sizes_kw: tuple[float, ...]
+
+    def machine(self, power_kw: float) -> ElectricMachine:
+        """The machine of a given peak power, kW: a measured one, or one scaled from the nearest measured below."""
+        if not np.isfinite(power_kw) or power_kw <= 0:
+            raise ComponentError(f"motor size must be a positive number of kW, got {power_kw!r}")
+        for m in self.measured:
+            if np.isclose(m.power_kw, power_kw):
+                return m
+        below = [m for m in self.measured if m.power_kw < power_kw]
+        reference = max(below, key=lambda m: m.power_kw) if below else min(self.measured, key=lambda m: m.power_kw)
+        return reference.scaled(power_kw)
+
+
+def load_machines(path: str | Path = "motor") -> MachineLibrary:
+    """Read the measured machines and calibrate their losses (default ``data/components/motor.toml``)."""
+    f = ParameterFile(path)
+    shares = LossShares(*(f.number(f"loss_shares.{k}", low=0.0) for k in ("copper", "iron", "windage", "inverter")))
+    if shares.copper <= 0:
+        raise ComponentError(f"{f.path}: 'loss_shares.copper' must be positive")
+    keys = sorted({name.split(".")[1] for name in f.sources() if name.startswith("machines.")}, key=float)
+    if not keys:
+        raise ComponentError(f"{f.path}: no [machines.*] tables")
+    measured = []
+    for key in keys:
+        p = f"machines.{key}"
+        name = f.parameter(f"{p}.name").value
+        power_w = f.number(f"{p}.peak_power_kw", low=0.1) * 1000.0
+        torque = f.number(f"{p}.peak_torque_nm", low=0.1)
+        top = f.number(f"{p}.max_speed_rpm", low=100.0) * RPM
+        eta = f.number(f"{p}.peak_efficiency", low=0.01, high=0.999)
+        if top <= power_w / torque:
+            raise ComponentError(f"{f.path}: '{p}' maximum speed must exceed its base speed")
+        measured.append(ElectricMachine(
+            name=str(name), peak_power_w=power_w, peak_torque_nm=torque, max_speed_radps=top, peak_efficiency=eta,
+            rotor_inertia_kgm2=f.number(f"{p}.rotor_inertia_kgm2", low=0.0), shares=shares,
+            loss_scale=loss_scale_for_peak_efficiency(power_w, torque, top, shares, eta),
+            reference_kw=power_w / 1000.0))
+    scaled = f.array("scaled.sizes_kw")
+    sizes = sorted({m.power_kw for m in measured} | set(scaled.tolist()))
+    return MachineLibrary(tuple(measured), tuple(sizes))
+
+
+@lru_cache(maxsize=None)
+def default_machines() -> MachineLibrary:
+    """The shipped machine library, loaded once."""
+    return load_machines()

@@ -1,0 +1,6 @@
+"""Globally optimal energy management by dynamic programming: settings, stage tables, kernels, solver, traces."""
+
+from hevcore.dp.settings import ControlSettings, default_settings, load_control_settings
+from hevcore.dp.solver import Solution, Totals, solve
+
+__all__ = ["ControlSettings", "Solution", "Totals", "default_settings", "load_control_settings", "solve"]

@@ -1,0 +1,401 @@
+"""Compiled dynamic-programming kernels (study Sec. V, eq. 15-16). They see arrays only.
+
+State: SoC on a uniform grid (index i), gear g, engine state m. Control at step k: the next gear (g_prev - 1,
+g_prev, g_prev + 1), the next engine state and a motor-torque level j. Stage cost: fuel + alpha |shift| + beta per
+start. The SoC moves by the battery model (eq. 17-19) and the cost-to-go is interpolated linearly in SoC.
+
+The backward pass splits each step in two. First, for every landing gear and engine state, the best torque level
+per SoC point, W(i, g, m); then the cheap minimum over shifts and starts from every previous gear and engine
+state. Three devices make the first part fast while keeping it the same problem:
+
+* Cost-to-go rows carry infeasible cells at each end, so interpolation needs no bounds tests, and the hot loops
+  index flat arrays with unsigned offsets, which Numba neither wraps nor reference-counts, so LLVM vectorises them.
+* For one battery power the SoC displacement, in grid cells, varies slowly and smoothly across the grid. Within
+  each stretch where the battery tables are linear it is the quadratic through its exact values at the stretch's
+  ends and middle (error below 1e-3 cell), so neighbouring points land in neighbouring cells and the inner loop
+  reads the cost-to-go row contiguously.
+* A start draws its energy (1 kJ) in the step it happens. The backward pass charges it as a separate draw just
+  before the step, so W with a start is W without one, read at the SoC the start leaves (error below 1e-3 cell).
+  The forward pass, which produces every reported number, applies the battery model exactly.
+
+Both passes run single-threaded and release the GIL, so the dashboard may call them from several threads at once.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import float32, njit, uintp
+
+from hevcore.components.grid_lookup import interp1
+
+INFEASIBLE = 1e15
+"""Cost of an infeasible state; interpolating towards it is never chosen over a feasible control."""
+FEASIBLE_LIMIT = 1e12
+"""Costs at or above this are infeasible."""
+PAD = 2
+"""Infeasible cells at each end of a cost-to-go row; grid point i sits at index i + PAD."""
+MAX_SEGMENT_SOC = 0.2
+"""Longest stretch of SoC over which the displacement is modelled by one quadratic."""
+
+_FAST = dict(cache=True, nogil=True, fastmath=True, error_model="numpy", boundscheck=False)
+
+
+@njit(cache=True, nogil=True)
+def battery_grid(soc_lo, soc_step, n_soc, bat_soc, bat_ocv, bat_r_dis, bat_r_chg, i_dis_max, i_chg_max):
+    """Open-circuit voltage, resistances and terminal-power limits at each SoC grid point."""
+    uoc = np.empty(n_soc)
+    r_dis = np.empty(n_soc)
+    r_chg = np.empty(n_soc)
+    p_max = np.empty(n_soc)
+    p_min = np.empty(n_soc)
+    for i in range(n_soc):
+        soc = soc_lo + i * soc_step
+        uoc[i] = interp1(bat_soc, bat_ocv, soc)
+        r_dis[i] = interp1(bat_soc, bat_r_dis, soc)
+        r_chg[i] = interp1(bat_soc, bat_r_chg, soc)
+        # Beyond the peak of U I the pack cannot deliver at all, whatever the current limit.
+        i_top = min(i_dis_max, uoc[i] / (2.0 * r_dis[i]))
+        p_max[i] = i_top * (uoc[i] - i_top * r_dis[i])
+        p_min[i] = -i_chg_max * (uoc[i] + i_chg_max * r_chg[i])
+    return uoc, r_dis, r_chg, p_max, p_min
+
+
+@njit(cache=True, nogil=True)
+def soc_segments(soc_lo, soc_step, n_soc, bat_soc):
+    """First and last grid index of each stretch where the battery tables are linear in SoC (at most
+    ``MAX_SEGMENT_SOC`` long), and a point in its middle."""
+    edges = [0]
+    for b in bat_soc:
+        x = (b - soc_lo) / soc_step
+        if 0.0 < x < n_soc - 1:
+            edges.append(int(np.floor(x + 1e-9)))
+    edges.append(n_soc - 1)
+    starts, ends = [0], [0]
+    starts.pop()
+    ends.pop()
+    max_len = max(2, int(MAX_SEGMENT_SOC / soc_step))
+    for e in range(len(edges) - 1):
+        a, b = edges[e], edges[e + 1]
+        if e > 0:
+            a += 1
+        while a <= b:
+            stop = min(b, a + max_len)
+            starts.append(a)
+            ends.append(stop)
+            a = stop + 1
+    n = len(starts)
+    seg = np.empty((n, 3), np.int64)
+    for q in range(n):
+        seg[q, 0] = starts[q]
+        seg[q, 1] = (starts[q] + ends[q]) // 2
+        seg[q, 2] = ends[q]
+    return seg
+
+
+@njit(**_FAST)
+def _one_cell(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
+    """For grid points t in [t0, t1) landing in cell t - s: w[w0 + t] = min(w[w0 + t], f + V interpolated).
+
+    ``w0`` and ``v0`` are the positions of grid point 0 in the flat arrays ``w`` and ``v``; the displacement at
+    t is c0 + u (c1 + u c2) cells with u = t - a.
+    """
+    if t1 <= t0:
+        return
+    out = uintp(w0 + t0)
+    src = uintp(v0 + t0 - s)
+    # Single precision throughout doubles the SIMD width; cell fractions keep about 1e-6 of a cell.
+    u0, frac0, b1, b2, f32 = float32(t0 - a), float32(s - c0), float32(c1), float32(c2), float32(f)
+    for n in range(t1 - t0):
+        i = uintp(n)
+        u = u0 + float32(n)
+        frac = frac0 - u * (b1 + u * b2)
+        lo = v[src + i]
+        hi = v[src + i + uintp(1)]
+        w[out + i] = min(w[out + i], f32 + lo + frac * (hi - lo))
+
+
+@njit(**_FAST)
+def _three_cells(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
+    """As ``_one_cell``, for a stretch whose landing cell moves by one either way within it."""
+    if t1 <= t0:
+        return
+    out = uintp(w0 + t0)
+    src = uintp(v0 + t0 - s - 1)
+    one, two, three = uintp(1), uintp(2), uintp(3)
+    u0, frac0, b1, b2, f32 = float32(t0 - a), float32(s - c0), float32(c1), float32(c2), float32(f)
+    unit, naught = float32(1.0), float32(0.0)
+    for n in range(t1 - t0):
+        i = uintp(n)
+        u = u0 + float32(n)
+        frac = frac0 - u * (b1 + u * b2)
+        below, lo, hi, above = v[src + i], v[src + i + one], v[src + i + two], v[src + i + three]
+        c = lo + frac * (hi - lo)
+        c = below + (frac + unit) * (lo - below) if frac < naught else c
+        c = hi + (frac - unit) * (above - hi) if frac >= unit else c
+        w[out + i] = min(w[out + i], f32 + c)
+
+
+@njit(**_FAST)
+def _any_cell(w, w0, v, v0, f, c0, c1, c2, a, t0, t1, n_soc):
+    """The general case: find the landing cell of every point."""
+    for t in range(t0, t1):
+        u = t - a
+        x = t - (c0 + u * (c1 + u * c2))
+        if x < -1.0 or x >= n_soc:
+            continue
+        lo = int(np.floor(x))
+        i = v0 + lo
+        w[w0 + t] = min(w[w0 + t], f + v[i] + (x - lo) * (v[i + 1] - v[i]))
+
+
+@njit(**_FAST)
+def _displacement(p, u, r, scale):
+    """SoC change over one step in grid cells (positive = discharge) at terminal power p (eq. 17-19)."""
+    disc = u * u - 4.0 * p * r
+    return scale * 2.0 * p / (u + np.sqrt(max(disc, 0.0)))
+
+
+@njit(**_FAST)
+def _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r, scale, p_max, p_min):
+    """The exact relaxation of one level at every grid point that can take power p (used near current limits)."""
+    for t in range(n_soc):
+        if p <= p_max[t] and p >= p_min[t]:
+            x = t - _displacement(p, uoc[t], r[t], scale)
+            if -1.0 <= x < n_soc:
+                lo = int(np.floor(x))
+                i = v0 + lo
+                w[w0 + t] = min(w[w0 + t], f + v[i] + (x - lo) * (v[i + 1] - v[i]))
+
+
+@njit(**_FAST)
+def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale):
+    """out[3 q + c, j]: displacement of level j at the start, middle and end (c = 0, 1, 2) of segment q.
+
+    One loop over levels per point, so that the square roots and divisions vectorise.
+    """
+    for q in range(seg.shape[0]):
+        for c in range(3):
+            t = seg[q, c]
+            u, rd, rc = uoc[t], r_dis[t], r_chg[t]
+            row = 3 * q + c
+            for j in range(n_lev):
+                p = power[k, g, m, j] + extra_power
+                r = rd if p >= 0.0 else rc
+                out[row, j] = scale * 2.0 * p / (u + np.sqrt(max(u * u - 4.0 * p * r, 0.0)))
+
+
+@njit(**_FAST)
+def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uoc, r_dis, r_chg, scale,
+          p_max, p_min, p_max_all, p_min_all, disp):
+    """Relax one landing row: W(t) = min(W(t), min_j fuel[k, g, m, j] + V(SoC_t after power[k, g, m, j] + extra)).
+
+    ``w0`` and ``v0`` locate grid point 0 of the row in the flat arrays ``w`` and ``v`` (both padded with ``PAD``
+    infeasible cells each side). ``scale`` converts a current into SoC grid cells over one step. Within each
+    segment of ``seg`` the displacement is the quadratic through its exact values at the segment's ends and middle.
+    ``disp`` (3 x segments, J) is scratch space.
+    """
+    _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale)
+    for q in range(seg.shape[0]):
+        a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
+        for j in range(n_lev):
+            p = power[k, g, m, j] + extra_power
+            f = fuel[k, g, m, j]
+            if (p > p_max_all) | (p < p_min_all):
+                # Near the current limits some grid points cannot take p at all; rare, so done exactly.
+                if q == 0:
+                    _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r_dis if p >= 0.0 else r_chg, scale,
+                                    p_max, p_min)
+                continue
+            d0, dm, de = disp[3 * q, j], disp[3 * q + 1, j], disp[3 * q + 2, j]
+            c1 = c2 = 0.0
+            if b > a:
+                ue = b - a
+                if mid > a:
+                    um = mid - a
+                    c2 = ((de - d0) / ue - (dm - d0) / um) / (ue - um)
+                    c1 = (dm - d0) / um - c2 * um
+                else:
+                    c1 = (de - d0) / ue
+            # Range of the displacement over the segment: at its ends and at the vertex of the quadratic.
+            d_hi, d_lo = max(d0, de), min(d0, de)
+            if c2 != 0.0:
+                u_v = -c1 / (2.0 * c2)
+                if 0.0 < u_v < b - a:
+                    d_v = d0 + u_v * (c1 + u_v * c2)
+                    d_hi, d_lo = max(d_hi, d_v), min(d_lo, d_v)
+            s = a - int(np.floor(a - d0))
+            frac_lo, frac_hi = s - d_hi, s - d_lo
+            # Interpolating in cell t - s may read the padding: t - s runs over [-1, n_soc - 1].
+            t0, t1 = max(a, s - 1), min(b + 1, n_soc + s)
+            if frac_lo >= 0.0 and frac_hi < 1.0:
+                _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
+            elif frac_lo >= -1.0 and frac_hi < 2.0:
+                _three_cells(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
+            else:
+                _any_cell(w, w0, v, v0, f, d0, c1, c2, a, a, b + 1, n_soc)
+
+
+@njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
+def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_target_index,
+                  bat_soc, bat_ocv, bat_r_dis, bat_r_chg, i_dis_max, i_chg_max, capacity_as, dt,
+                  alpha, beta, start_power):
+    """Cost-to-go for every step; row [k, g, m] holds V at SoC grid point i in cell i + PAD, padding infeasible.
+
+    Parameters
+    ----------
+    fuel, power : float64 (N, G, M, J)
+        Stage fuel, g, and battery power before start energy, W (stage tables).
+    levels : int64 (N, G, M)
+        Distinct levels per step, gear and engine state; 0 = infeasible.
+    mode_on : bool (M,)
+    soc_lo, soc_step, n_soc : SoC grid; a single point means no battery (the baseline car).
+    soc_target_index : int
+        Terminal constraint: SoC_N at or above grid point ``soc_target_index`` (charge sustaining).
+    bat_soc, bat_ocv, bat_r_dis, bat_r_chg : battery tables over SoC (pack OCV, V; resistances, ohm).
+    i_dis_max, i_chg_max : current limits, A (both positive).
+    capacity_as : capacity, A s.
+    dt : step, s.
+    alpha, beta : shift and start penalties, g.
+    start_power : battery power of a start over one step, W.
+
+    Returns
+    -------
+    value : float32 (N + 1, G, M, n_soc + 2 PAD)
+    """
+    n_steps, n_gears, n_modes, n_levels_max = fuel.shape
+    width = n_soc + 2 * PAD
+    layer = n_gears * n_modes * width
+    # Single precision halves the memory of the table the forward pass reads; V is a few hundred grams, so its
+    # resolution stays below 0.1 mg.
+    value = np.empty((n_steps + 1) * layer, np.float32)
+    terminal = n_steps * layer
+    value[terminal:] = INFEASIBLE
+    for row in range(n_gears * n_modes):
+        for i in range(soc_target_index, n_soc):
+            value[terminal + row * width + PAD + i] = 0.0
+    uoc, r_dis, r_chg, p_max, p_min = battery_grid(soc_lo, soc_step, n_soc, bat_soc, bat_ocv, bat_r_dis,
+                                                   bat_r_chg, i_dis_max, i_chg_max)
+    seg = soc_segments(soc_lo, soc_step, n_soc, bat_soc)
+    scale = dt / (capacity_as * soc_step) if n_soc > 1 else 0.0
+    p_max_all, p_min_all = p_max.min(), p_min.max()
+    has_off = False
+    for m in range(n_modes):
+        has_off = has_off or not mode_on[m]
+    w_run = np.full(layer, INFEASIBLE, np.float32)
+    w_start = np.full(layer, INFEASIBLE, np.float32)
+    disp = np.empty((3 * seg.shape[0], n_levels_max))
+    zero = np.zeros((1, 1, 1, 1))
+    for k in range(n_steps - 1, -1, -1):
+        next_layer = (k + 1) * layer
+        for g in range(n_gears):
+            for m in range(n_modes):
+                row = (g * n_modes + m) * width + PAD
+                w_run[row:row + n_soc] = INFEASIBLE
+                w_start[row:row + n_soc] = INFEASIBLE
+                n_lev = levels[k, g, m]
+                if n_soc == 1:
+                    for j in range(n_lev):
+                        w_run[row] = min(w_run[row], fuel[k, g, m, j] + value[next_layer + row])
+                    continue
+                relax(w_run, row, fuel, power, k, g, m, n_lev, 0.0, value, next_layer + row, n_soc, seg, uoc,
+                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp)
+                if mode_on[m] and has_off and n_lev > 0:
+                    relax(w_start, row, zero, zero, 0, 0, 0, 1, start_power, w_run, row, n_soc, seg, uoc,
+                          r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp)
+        here = k * layer
+        for prev in range(n_gears * n_modes):
+            out = here + prev * width
+            value[out:out + PAD] = INFEASIBLE
+            value[out + PAD + n_soc:out + width] = INFEASIBLE
+            _combine(value, uintp(out + PAD), w_run, w_start, prev // n_modes, prev % n_modes, n_gears, n_modes,
+                     mode_on, n_soc, width, alpha, beta)
+    return value.reshape((n_steps + 1, n_gears, n_modes, width))
+
+
+@njit(**_FAST)
+def _combine(value, out, w_run, w_start, gp, mp, n_gears, n_modes, mode_on, n_soc, width, alpha, beta):
+    """V(i, gp, mp) = min over next gear and engine state of W + shift and start penalties (eq. 15)."""
+    n = uintp(n_soc)
+    for i in range(n_soc):
+        value[out + uintp(i)] = INFEASIBLE
+    for g in range(max(gp - 1, 0), min(gp + 2, n_gears)):
+        pen_g = alpha * abs(g - gp)
+        for m in range(n_modes):
+            start = mode_on[m] and not mode_on[mp]
+            src = w_start if start else w_run
+            pen = float32(pen_g + beta if start else pen_g)
+            base = uintp((g * n_modes + m) * width + PAD)
+            for i in range(n):
+                value[out + i] = min(value[out + i], src[base + i] + pen)
+
+
+@njit(cache=True, nogil=True)
+def interp_value(v_pad, soc, soc_lo, soc_step):
+    """Cost-to-go at a continuous SoC from a padded row (infeasible outside the grid)."""
+    n_soc = v_pad.size - 2 * PAD
+    if n_soc == 1:
+        return v_pad[PAD]
+    x = (soc - soc_lo) / soc_step
+    if x < -1.0 or x >= n_soc:
+        return INFEASIBLE
+    lo = int(np.floor(x))
+    i = lo + PAD
+    return v_pad[i] + (x - lo) * (v_pad[i + 1] - v_pad[i])
+
+
+@njit(cache=True, nogil=True)
+def forward_pass(value, fuel, power, levels, mode_on, soc_lo, soc_step, soc0, gear0, mode0,
+                 bat_soc, bat_ocv, bat_r_dis, bat_r_chg, i_dis_max, i_chg_max, capacity_as, dt,
+                 alpha, beta, start_power):
+    """Re-optimise each step at the true, continuous SoC against the cost-to-go, simulating the battery exactly.
+
+    Returns gear, engine state and torque level per step, SoC per sample (N + 1), the objective (fuel and
+    penalties) and the index of the first step with no feasible control (-1 if none).
+    """
+    n_steps, n_gears, n_modes, _ = fuel.shape
+    n_soc = value.shape[3] - 2 * PAD
+    gears = np.zeros(n_steps, np.int64)
+    modes = np.zeros(n_steps, np.int64)
+    lev = np.zeros(n_steps, np.int64)
+    soc = np.full(n_steps + 1, soc0)
+    g_prev, m_prev = gear0, mode0
+    candidates = np.empty(3, np.int64)
+    objective = 0.0
+    for k in range(n_steps):
+        best = INFEASIBLE
+        best_g, best_m, best_j, best_soc, best_stage = -1, -1, -1, soc[k], 0.0
+        candidates[0], candidates[1], candidates[2] = g_prev, g_prev - 1, g_prev + 1
+        u = interp1(bat_soc, bat_ocv, soc[k])
+        rd = interp1(bat_soc, bat_r_dis, soc[k])
+        rc = interp1(bat_soc, bat_r_chg, soc[k])
+        for gi in range(3):
+            g = candidates[gi]
+            if g < 0 or g >= n_gears:
+                continue
+            for mi in range(n_modes):
+                m = (m_prev + mi) % n_modes
+                start = mode_on[m] and not mode_on[m_prev]
+                pen = alpha * abs(g - g_prev) + (beta if start else 0.0)
+                extra = start_power if start else 0.0
+                for j in range(levels[k, g, m]):
+                    new_soc = soc[k]
+                    if n_soc > 1:
+                        p = power[k, g, m, j] + extra
+                        r = rd if p >= 0.0 else rc
+                        disc = u * u - 4.0 * p * r
+                        if disc < 0.0:
+                            continue
+                        current = 2.0 * p / (u + np.sqrt(disc))
+                        if current > i_dis_max or current < -i_chg_max:
+                            continue
+                        new_soc = soc[k] - current * dt / capacity_as
+                    stage = fuel[k, g, m, j] + pen
+                    c = stage + interp_value(value[k + 1, g, m], new_soc, soc_lo, soc_step)
+                    if c < best:
+                        best, best_g, best_m, best_j, best_soc, best_stage = c, g, m, j, new_soc, stage
+        if best >= FEASIBLE_LIMIT:
+            return gears, modes, lev, soc, objective, k
+        gears[k], modes[k], lev[k], soc[k + 1] = best_g, best_m, best_j, best_soc
+        objective += best_stage
+        g_prev, m_prev = best_g, best_m
+    return gears, modes, lev, soc, objective, -1

@@ -1,0 +1,75 @@
+"""Settings of the energy-management problem (study eq. 15-16): SoC window, grids and penalties."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+from pathlib import Path
+
+from hevcore.components.parameter_file import ParameterFile
+from hevcore.errors import ComponentError
+
+
+@dataclass(frozen=True)
+class ControlSettings:
+    """What the optimiser minimises and over which grids.
+
+    Attributes
+    ----------
+    soc_min, soc_max : float
+        State-of-charge window (eq. 16d).
+    soc_initial : float
+        SoC at the start; charge sustaining asks SoC(end) >= this.
+    soc_points : int
+        Points of the SoC grid over [soc_min, soc_max].
+    torque_levels : int
+        Motor-torque levels spanning the feasible range at each step, gear and engine state.
+    shift_penalty_g : float
+        alpha, per gear step, g (a penalty only, never reported as fuel).
+    start_penalty_g : float
+        beta, per engine start, g (counted as fuel).
+    start_energy_j : float
+        Electrical energy of one engine start, J, drawn from the battery in the step of the start.
+    """
+
+    soc_min: float = 0.4
+    soc_max: float = 0.8
+    soc_initial: float = 0.6
+    soc_points: int = 401
+    torque_levels: int = 41
+    shift_penalty_g: float = 0.1
+    start_penalty_g: float = 0.2
+    start_energy_j: float = 1000.0
+
+    def __post_init__(self) -> None:
+        if not 0.0 <= self.soc_min < self.soc_max <= 1.0:
+            raise ComponentError(f"SoC window must satisfy 0 <= min < max <= 1, got {self.soc_min}-{self.soc_max}")
+        if not self.soc_min <= self.soc_initial <= self.soc_max:
+            raise ComponentError(f"initial SoC {self.soc_initial} lies outside the window "
+                                 f"{self.soc_min}-{self.soc_max}")
+        if self.soc_points < 2 or self.torque_levels < 1:
+            raise ComponentError("the SoC grid needs at least 2 points and the torque grid at least 1 level")
+        if min(self.shift_penalty_g, self.start_penalty_g, self.start_energy_j) < 0:
+            raise ComponentError("penalties and start energy must not be negative")
+
+    @property
+    def soc_step(self) -> float:
+        return (self.soc_max - self.soc_min) / (self.soc_points - 1)
+
+
+def load_control_settings(path: str | Path = "controller") -> ControlSettings:
+    """Read the defaults (``data/components/controller.toml``)."""
+    f = ParameterFile(path)
+    return ControlSettings(
+        soc_min=f.number("soc_min", low=0.0, high=1.0), soc_max=f.number("soc_max", low=0.0, high=1.0),
+        soc_initial=f.number("soc_initial", low=0.0, high=1.0),
+        soc_points=int(f.number("soc_points", low=2, high=100001)),
+        torque_levels=int(f.number("torque_levels", low=1, high=10001)),
+        shift_penalty_g=f.number("shift_penalty_g", low=0.0), start_penalty_g=f.number("start_penalty_g", low=0.0),
+        start_energy_j=f.number("start_energy_j", low=0.0))
+
+
+@lru_cache(maxsize=None)
+def default_settings() -> ControlSettings:
+    """The shipped defaults, loaded once."""
+    return load_control_settings()

@@ -1,0 +1,126 @@
+"""Stage tables: for every step, gear and engine state, the motor-torque levels and what each costs.
+
+Nothing here depends on the state of charge, so the tables are built once per trip and powertrain and the
+dynamic programme only adds the battery (study Sec. V, eq. 15-16).
+
+Engine on, the shaft torque tau_cp is shared: tau_e = max(tau_e^min, tau_cp - tau_m) (eq. 10). Levels span
+[max(tau_m^min, tau_cp - tau_e^max), min(tau_m^max, max(tau_cp - tau_e^min, 0))]: below that range the engine would
+exceed full load; above it the motor would only push against the friction brakes while the engine is already at
+closed throttle. Engine off (clutch open, converter locked) the same rule holds with the engine's limits at zero:
+the motor alone drives (one level), or when braking regenerates anything between all of it and nothing, the
+friction brakes taking the rest. The baseline car has one level (no motor) and carries its accessories on the
+crank through the alternator; a hybrid feeds them from the battery.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hevcore.cycles.drive_cycle import STEP_S
+from hevcore.powertrain.backward import DrivelineDemand
+from hevcore.powertrain.configuration import Powertrain
+
+ENGINE_OFF, ENGINE_ON = 0, 1
+
+
+@dataclass(frozen=True, eq=False)
+class StageTables:
+    """Per step k (N), gear g (G), engine state m (M) and torque level j (J), SI units.
+
+    Attributes
+    ----------
+    mode_on : ndarray of bool (M,)
+        Whether engine state m has the engine running: ``[True]`` for the baseline car, ``[False, True]`` else.
+    levels : ndarray of int (N, G, M)
+        Number of distinct torque levels; 0 where that gear and engine state cannot follow the trace.
+    motor_torque_nm, engine_torque_nm : ndarray (N, G, M, J)
+    fuel_g : ndarray (N, G, M, J)
+        Fuel burnt over the step (fuel rate times step), g.
+    battery_power_w : ndarray (N, G, M, J)
+        P_b = P_m + P_aux before any start energy (eq. 17a), W; zero for the baseline car.
+    shaft_speed_radps : ndarray (N, G, M)
+        Speed of the motor shaft (engine speed when on, gearbox input when off), rad/s.
+    crank_torque_nm : ndarray (N, G, M)
+        tau_cp, torque on the converter input shaft, N m.
+    accessory_torque_nm : ndarray (N, G, M)
+        Alternator load on the crank, N m (baseline car only).
+    """
+
+    mode_on: np.ndarray
+    levels: np.ndarray
+    motor_torque_nm: np.ndarray
+    engine_torque_nm: np.ndarray
+    fuel_g: np.ndarray
+    battery_power_w: np.ndarray
+    shaft_speed_radps: np.ndarray
+    crank_torque_nm: np.ndarray
+    accessory_torque_nm: np.ndarray
+
+    @property
+    def shape(self) -> tuple[int, int, int, int]:
+        return self.fuel_g.shape
+
+
+def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_levels: int) -> StageTables:
+    """Tabulate every feasible control of every step (motor torque levels x gears x engine states).
+
+    Parameters
+    ----------
+    demand : DrivelineDemand
+        Backward simulation of the trip with this powertrain.
+    powertrain : Powertrain
+    torque_levels : int
+        Levels spanning each feasible motor-torque range (ignored for the baseline car, which has one).
+
+    Returns
+    -------
+    StageTables
+    """
+    engine, motor = powertrain.engine, powertrain.motor
+    hybrid = powertrain.is_hybrid
+    mode_on = np.array([False, True]) if hybrid else np.array([True])
+    n_levels = torque_levels if hybrid else 1
+
+    on_speed = demand.engine_speed_radps
+    speed = np.stack([demand.motor_speed_off_radps, on_speed], axis=2) if hybrid else on_speed[:, :, None]
+    crank = (np.stack([demand.crank_torque_off_nm, demand.crank_torque_nm], axis=2) if hybrid
+             else demand.crank_torque_nm[:, :, None])
+    accessory = np.zeros_like(crank)
+    if not hybrid:
+        accessory[...] = powertrain.accessories.alternator_shaft_power_w / on_speed[:, :, None]
+    required = crank + accessory
+
+    on = mode_on[None, None, :]
+    e_min = np.where(on, engine.min_torque_nm(speed), 0.0)
+    e_max = np.where(on, engine.max_torque_nm(speed), 0.0)
+    m_max = motor.max_torque_nm(speed) if hybrid else np.zeros_like(speed)
+    lo = np.maximum(-m_max, required - e_max)
+    hi = np.minimum(m_max, np.maximum(required - e_min, 0.0))
+    speed_ok = np.where(on, demand.engine_speed_ok[:, :, None], True)
+    feasible = speed_ok & (lo <= hi)
+    single = hi - lo <= 1e-9
+    levels = np.where(feasible, np.where(single, 1, n_levels), 0).astype(np.int64)
+
+    fraction = np.linspace(0.0, 1.0, n_levels) if n_levels > 1 else np.zeros(1)
+    span = np.where(feasible & ~single, hi - lo, 0.0)
+    motor_torque = np.where(feasible, lo, 0.0)[..., None] + span[..., None] * fraction
+    running = ENGINE_ON if hybrid else 0
+    engine_torque = np.zeros_like(motor_torque)
+    engine_torque[:, :, running] = np.maximum(e_min[:, :, running, None],
+                                              required[:, :, running, None] - motor_torque[:, :, running])
+    n_steps, n_gears = speed.shape[:2]
+    rate = engine.fuel_rate_rows_gps(speed[:, :, running].reshape(-1),
+                                     engine_torque[:, :, running].reshape(n_steps * n_gears, n_levels))
+    fuel = np.zeros_like(motor_torque)
+    fuel[:, :, running] = rate.reshape(n_steps, n_gears, n_levels) * STEP_S
+    fuel[~feasible] = 0.0
+    if hybrid:
+        power = motor.electric_power_w(speed[..., None], motor_torque)
+        power += powertrain.accessories.power_w
+    else:
+        power = np.zeros_like(motor_torque)
+    return StageTables(mode_on=mode_on, levels=levels, motor_torque_nm=motor_torque, engine_torque_nm=engine_torque,
+                       fuel_g=fuel, battery_power_w=power, shaft_speed_radps=speed, crank_torque_nm=crank,
+                       accessory_torque_nm=accessory)

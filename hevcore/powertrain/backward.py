@@ -1,0 +1,126 @@
+"""Backward simulation of the driveline (study appendix, eq. 1-9): from a speed trace to shaft torques and speeds.
+
+For every 1 s step and every gear it gives what the wheels need and what that asks of the shaft between the motor
+and the torque converter, with the engine on (clutch closed, speed held at idle or above by a slipping converter)
+and with the engine off (clutch open, converter locked). Over step k the mean speed (v[k] + v[k+1]) / 2 and the
+acceleration v[k+1] - v[k] apply. Nothing here depends on the battery's state of charge, so the optimiser builds
+its stage tables from this once per trip.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from hevcore.components.grid_lookup import curve
+from hevcore.cycles.drive_cycle import STEP_S
+from hevcore.powertrain.configuration import Powertrain
+
+
+@dataclass(frozen=True, eq=False)
+class DrivelineDemand:
+    """Per-step (axis 0, N steps) and per-gear (axis 1, G gears) demand on the powertrain, SI units.
+
+    Attributes
+    ----------
+    speed_mps, accel_mps2 : ndarray (N,)
+        Mean speed and acceleration over each step.
+    wheel_speed_radps : ndarray (N,)
+        omega_w = v / r_w (eq. 2a).
+    wheel_torque_nm : ndarray (N, G)
+        tau_w = F_t r_w (eq. 2b); the effective mass, and so the torque, depends on the gear (eq. 1c).
+    gearbox_speed_radps, gearbox_torque_nm : ndarray (N, G)
+        omega_g and tau_g at the gearbox input (eq. 3).
+    engine_speed_radps : ndarray (N, G)
+        omega_e = max(omega_g, omega_idle) with the engine on (eq. 4); the motor turns at this speed too (eq. 5).
+    converter_locked : ndarray of bool (N, G)
+        Whether the converter is locked with the engine on (omega_e <= omega_g).
+    crank_torque_nm : ndarray (N, G)
+        tau_cp, torque on the converter input shaft with the engine on (eq. 7).
+    converter_loss_w : ndarray (N, G)
+        Power dissipated in the slipping converter and its clutch with the engine on.
+    converter_brake_w : ndarray (N, G)
+        Turbine power beyond what the gearbox needs, which the friction brakes absorb (eq. 7, second case).
+    engine_speed_ok : ndarray of bool (N, G)
+        Whether the engine could run in this gear (omega_e <= omega_e^max).
+    """
+
+    speed_mps: np.ndarray
+    accel_mps2: np.ndarray
+    wheel_speed_radps: np.ndarray
+    wheel_torque_nm: np.ndarray
+    gearbox_speed_radps: np.ndarray
+    gearbox_torque_nm: np.ndarray
+    engine_speed_radps: np.ndarray
+    converter_locked: np.ndarray
+    crank_torque_nm: np.ndarray
+    converter_loss_w: np.ndarray
+    converter_brake_w: np.ndarray
+    engine_speed_ok: np.ndarray
+
+    @property
+    def n_steps(self) -> int:
+        return self.speed_mps.size
+
+    @property
+    def n_gears(self) -> int:
+        return self.wheel_torque_nm.shape[1]
+
+    @property
+    def wheel_power_w(self) -> np.ndarray:
+        """Power at the wheels, P_w = tau_w omega_w, W (N, G); negative when braking."""
+        return self.wheel_torque_nm * self.wheel_speed_radps[:, None]
+
+    @property
+    def motor_speed_off_radps(self) -> np.ndarray:
+        """Motor speed with the engine off: the gearbox input speed (eq. 5), rad/s (N, G)."""
+        return self.gearbox_speed_radps
+
+    @property
+    def crank_torque_off_nm(self) -> np.ndarray:
+        """tau_cp with the engine off: the converter is locked, so the gearbox input torque (eq. 7), N m (N, G)."""
+        return self.gearbox_torque_nm
+
+
+def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> DrivelineDemand:
+    """Propagate a speed trace back through wheels, gearbox and converter (study appendix, eq. 1-9).
+
+    Parameters
+    ----------
+    speed_mps : ndarray
+        Speeds sampled every second, m/s.
+    powertrain : Powertrain
+
+    Returns
+    -------
+    DrivelineDemand
+    """
+    v = np.asarray(speed_mps, dtype=float)
+    veh, box, tc, eng = powertrain.vehicle, powertrain.gearbox, powertrain.converter, powertrain.engine
+    v_mean = 0.5 * (v[1:] + v[:-1])
+    accel = np.diff(v) / STEP_S
+    gamma = box.total_ratios[None, :]
+    force = veh.tractive_force_n(v_mean[:, None], accel[:, None], gamma, powertrain.powertrain_inertia_kgm2)
+    wheel_speed = v_mean / veh.wheel_radius_m
+    wheel_torque = force * veh.wheel_radius_m
+    gear_index = np.arange(box.n_gears)[None, :]
+    gearbox_speed = gamma * wheel_speed[:, None]
+    gearbox_torque = box.input_torque_nm(wheel_torque, gear_index)
+
+    engine_speed = np.maximum(gearbox_speed, eng.idle_speed_radps)
+    locked = gearbox_speed >= eng.idle_speed_radps
+    speed_ratio = np.minimum(gearbox_speed / engine_speed, 1.0)
+    pump = tc.pump_torque_nm(engine_speed, speed_ratio)
+    turbine = pump * curve(tc.speed_ratio, tc.torque_ratio, speed_ratio)
+    slipping_crank = pump + np.maximum(0.0, gearbox_torque - turbine)
+    crank = np.where(locked, gearbox_torque, slipping_crank)
+    delivered = np.maximum(turbine, gearbox_torque)
+    converter_loss = np.where(locked, 0.0, crank * engine_speed - delivered * gearbox_speed)
+    converter_brake = np.where(locked, 0.0, (delivered - gearbox_torque) * gearbox_speed)
+    return DrivelineDemand(
+        speed_mps=v_mean, accel_mps2=accel, wheel_speed_radps=wheel_speed, wheel_torque_nm=wheel_torque,
+        gearbox_speed_radps=gearbox_speed, gearbox_torque_nm=gearbox_torque, engine_speed_radps=engine_speed,
+        converter_locked=locked, crank_torque_nm=crank, converter_loss_w=converter_loss,
+        converter_brake_w=converter_brake, engine_speed_ok=engine_speed <= eng.max_speed_radps,
+    )
