@@ -74,10 +74,13 @@ class Engine:
         """Closed-throttle torque tau_e^min(omega_e), N m (negative)."""
         return curve(self.closed_throttle_speed_radps, self.closed_throttle_torque_nm, speed_radps)
 
+    def map_fuel_rate_gps(self, speed_radps, torque_nm):
+        """Fuel rate of the extended map before the floor (eq. 12b), g/s."""
+        return surface(self.fuel_speed_radps, self.fuel_torque_nm, self.fuel_rate_table_gps, speed_radps, torque_nm)
+
     def fuel_rate_gps(self, speed_radps, torque_nm):
         """Fuel rate of the running engine, max(map, floor) (eq. 12), g/s."""
-        rate = surface(self.fuel_speed_radps, self.fuel_torque_nm, self.fuel_rate_table_gps, speed_radps, torque_nm)
-        return np.maximum(rate, self.min_fuel_rate_gps)
+        return np.maximum(self.map_fuel_rate_gps(speed_radps, torque_nm), self.min_fuel_rate_gps)
 
     def fuel_rate_rows_gps(self, speed_radps: np.ndarray, torque_nm: np.ndarray) -> np.ndarray:
         """``fuel_rate_gps`` for many torques at each speed: ``speed_radps`` (n,), ``torque_nm`` (n, m), g/s."""
@@ -88,7 +91,7 @@ class Engine:
     def bsfc_g_per_kwh_at(self, speed_radps, torque_nm):
         """Brake specific fuel consumption of the map, g/kWh (nan where brake power is not positive)."""
         power_w = np.asarray(speed_radps, dtype=float) * np.asarray(torque_nm, dtype=float)
-        rate = surface(self.fuel_speed_radps, self.fuel_torque_nm, self.fuel_rate_table_gps, speed_radps, torque_nm)
+        rate = self.map_fuel_rate_gps(speed_radps, torque_nm)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(power_w > 0, rate * J_PER_KWH / power_w, np.nan)
 
@@ -121,9 +124,11 @@ def fuel_rate_table(speed_radps: np.ndarray, torque_nm: np.ndarray, bsfc_g_per_k
         slope = (row[last] - row[before]) / (torque_nm[last] - torque_nm[before])
         row[last + 1:] = row[last] + slope * (torque_nm[last + 1:] - torque_nm[last])
     willans_slope = (rate[:, 1] - rate[:, 0]) / (torque_nm[1] - torque_nm[0])
-    bottom = np.maximum(rate[:, 0] + willans_slope * (low_torque_nm - torque_nm[0]), 0.0)
-    rate = np.column_stack([bottom, rate])
-    torque_axis = np.concatenate([[low_torque_nm], torque_nm])
+    at_zero = rate[:, 0] - willans_slope * torque_nm[0]
+    # Zero torque is a column of its own so that the line is exact down to it; below, only the floor matters.
+    bottom = np.maximum(at_zero + willans_slope * low_torque_nm, 0.0)
+    rate = np.column_stack([bottom, at_zero, rate])
+    torque_axis = np.concatenate([[low_torque_nm, 0.0], torque_nm])
     speed_axis = speed_radps
     if low_speed_radps < speed_axis[0]:
         rate = np.vstack([rate[0] * low_speed_radps / speed_axis[0], rate])
@@ -154,6 +159,8 @@ def load_engine(path: str | Path = "engine") -> Engine:
         raise ComponentError(f"{f.path}: closed-throttle torques must be negative, one per speed")
     if bsfc.shape != (b_speed.size, b_torque.size):
         raise ComponentError(f"{f.path}: 'bsfc.g_per_kwh' must be {b_speed.size} x {b_torque.size}")
+    if b_torque[0] <= 0:
+        raise ComponentError(f"{f.path}: 'bsfc.torque_nm' must start above 0 N m (the Willans rule extends it down)")
     if np.any(bsfc[~np.isnan(bsfc)] <= 0):
         raise ComponentError(f"{f.path}: BSFC values must be positive")
     for name, axis in (("full_load", fl_speed), ("closed_throttle", ct_speed)):

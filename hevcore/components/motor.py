@@ -109,8 +109,7 @@ class ElectricMachine:
         w = np.asarray(speed_radps, dtype=float)
         torque = np.asarray(torque_nm, dtype=float)
         power = torque * (w + self.copper_loss_w_per_nm2 * torque) + self.speed_loss_w(w)
-        power[torque == 0.0] = 0.0
-        return power
+        return np.where(torque == 0.0, 0.0, power)
 
     def efficiency(self, speed_radps, torque_nm):
         """Efficiency eta_m(w, T): mechanical out over electrical in when motoring, the reverse when generating.

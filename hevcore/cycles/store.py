@@ -9,14 +9,13 @@ from __future__ import annotations
 
 import csv
 import io
-import os
-import tempfile
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Iterable, Mapping, Sequence
 
 import numpy as np
 
+from hevcore.atomic_write import write_atomic
 from hevcore.cycles.cycle_csv import export_csv, read_speed_csv
 from hevcore.cycles.drive_cycle import STEP_S, DriveCycle
 
@@ -73,20 +72,6 @@ class DroppedTrip:
     reason: str
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write text to ``path`` through a temporary file in the same directory, so that a reader sees the old
-    file or the new one, never half of one."""
-    path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.")
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8", newline="") as stream:
-            stream.write(text)
-        os.replace(temporary, path)
-    except BaseException:
-        os.unlink(temporary)
-        raise
-
-
 def _csv_text(header: Sequence[str], rows: Iterable[Sequence[object]]) -> str:
     buffer = io.StringIO()
     writer = csv.writer(buffer, lineterminator="\n")
@@ -134,6 +119,7 @@ def write_library(directory: Path, cycles: Sequence[DriveCycle], drivers: Sequen
     written = []
     for cycle in cycles:
         written.append(directory / cycle_file(cycle))
+        written[-1].parent.mkdir(parents=True, exist_ok=True)
         write_atomic(written[-1], export_csv(cycle))
     index_rows = [[cycle.id, cycle.name, cycle.source, cycle.driver or "", cycle_file(cycle)]
                   + [_info_text(cycle.info.get(column)) for column in INDEX_COLUMNS[5:]] for cycle in cycles]

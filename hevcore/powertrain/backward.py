@@ -108,13 +108,12 @@ def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> Drivelin
     gearbox_speed = gamma * wheel_speed[:, None]
     gearbox_torque = box.input_torque_nm(wheel_torque, gear_index)
 
-    engine_speed = np.maximum(gearbox_speed, eng.idle_speed_radps)
-    locked = gearbox_speed >= eng.idle_speed_radps
-    speed_ratio = np.minimum(gearbox_speed / engine_speed, 1.0)
-    pump = tc.pump_torque_nm(engine_speed, speed_ratio)
-    turbine = pump * curve(tc.speed_ratio, tc.torque_ratio, speed_ratio)
-    slipping_crank = pump + np.maximum(0.0, gearbox_torque - turbine)
-    crank = np.where(locked, gearbox_torque, slipping_crank)
+    accessory_w = 0.0 if powertrain.is_hybrid else powertrain.accessories.alternator_shaft_power_w
+    nominal = np.maximum(gearbox_speed, eng.idle_speed_radps)
+    engine_speed = _launch_speed(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w)
+    locked = engine_speed <= gearbox_speed
+    crank, turbine = _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc)
+    crank = np.where(locked, gearbox_torque, crank)
     delivered = np.maximum(turbine, gearbox_torque)
     converter_loss = np.where(locked, 0.0, crank * engine_speed - delivered * gearbox_speed)
     converter_brake = np.where(locked, 0.0, (delivered - gearbox_torque) * gearbox_speed)
@@ -124,3 +123,62 @@ def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> Drivelin
         converter_locked=locked, crank_torque_nm=crank, converter_loss_w=converter_loss,
         converter_brake_w=converter_brake, engine_speed_ok=engine_speed <= eng.max_speed_radps,
     )
+
+
+def _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc):
+    """Shaft and turbine torque with the converter slipping (eq. 6-7, second and third case), N m."""
+    speed_ratio = np.minimum(gearbox_speed / engine_speed, 1.0)
+    pump = tc.pump_torque_nm(engine_speed, speed_ratio)
+    turbine = pump * curve(tc.speed_ratio, tc.torque_ratio, speed_ratio)
+    return pump + np.maximum(0.0, gearbox_torque - turbine), turbine
+
+
+def _launch_speed(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w, iterations=40):
+    """Engine speed with the engine on: max(omega_g, idle) (eq. 4), or higher on a hard launch.
+
+    At that speed the engine must carry the gearbox torque, plus the converter's pump torque while it slips
+    (eq. 7). On a hard launch this exceeds full-load torque, and the study's model has no solution; a real
+    converter then slips and lets the engine rev up. Up to the speed at which the turbine alone carries the
+    gearbox torque, the shaft torque of eq. 7 falls as the engine speed rises, while full-load torque grows.
+    Where the engine alone (with the alternator of the baseline car) cannot carry the step at the speed of eq. 4,
+    its speed is raised, by bisection on that interval, to the lowest at which it can, the converter slipping.
+    Beyond the interval the pump torque only grows, so if even its end is short the step stays infeasible.
+    """
+    locked = nominal <= gearbox_speed
+    need = np.where(locked, gearbox_torque + accessory_w / nominal - eng.max_torque_nm(nominal),
+                    _shortfall(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w))
+    hard = need > 0
+    if not hard.any():
+        return nominal
+    start, g_speed, g_torque = nominal[hard], gearbox_speed[hard], gearbox_torque[hard]
+
+    def turbine_surplus(speed):
+        ratio = np.minimum(g_speed / speed, 1.0)
+        return tc.turbine_torque_nm(speed, ratio) - g_torque
+
+    balance = _bisect(turbine_surplus, start, eng.max_speed_radps, iterations)
+    feasible = _shortfall(balance, g_speed, g_torque, tc, eng, accessory_w) <= 0
+    raised = _bisect(lambda speed: -_shortfall(speed, g_speed, g_torque, tc, eng, accessory_w),
+                     start, balance, iterations)
+    out = nominal.copy()
+    # An infeasible step keeps the speed of eq. 4; the stage tables then rule it out.
+    out[hard] = np.where(feasible, np.maximum(raised, np.nextafter(start, np.inf)), start)
+    return out
+
+
+def _shortfall(engine_speed, gearbox_speed, gearbox_torque, tc, eng, accessory_w):
+    """Shaft torque the engine would need beyond its full load at this speed, N m."""
+    crank, _ = _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc)
+    return crank + accessory_w / engine_speed - eng.max_torque_nm(engine_speed)
+
+
+def _bisect(increasing, lo, hi, iterations):
+    """The smallest x in [lo, hi] with increasing(x) >= 0, elementwise (hi where none)."""
+    lo = np.broadcast_to(np.asarray(lo, dtype=float), np.shape(increasing(np.asarray(hi, dtype=float)))).copy()
+    hi = np.broadcast_to(np.asarray(hi, dtype=float), lo.shape).copy()
+    for _ in range(iterations):
+        mid = 0.5 * (lo + hi)
+        below = increasing(mid) < 0
+        lo = np.where(below, mid, lo)
+        hi = np.where(below, hi, mid)
+    return hi

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 from hevcore.components import (Accessories, Battery, ElectricMachine, Engine, Gearbox, TorqueConverter, Vehicle,
                                 default_machines, load_accessories, load_battery, load_engine, load_gearbox,
                                 load_torque_converter, load_vehicle)
+from hevcore.errors import ComponentError
 
 
 @dataclass(frozen=True)
@@ -76,3 +77,24 @@ def hybrid(motor_kw: float, battery_kwh: float | None = None) -> Powertrain:
     battery = _default_battery() if battery_kwh is None else _default_battery().scaled(battery_kwh)
     return Powertrain(base.vehicle, base.gearbox, base.converter, base.engine, base.accessories,
                       motor=default_machines().machine(motor_kw), battery=battery)
+
+
+def configure(motor_kw: float | None = None, *, battery_kwh: float | None = None,
+              accessory_w: float | None = None) -> Powertrain:
+    """The baseline car (``motor_kw`` None or 0) or a hybrid, with optional what-if changes.
+
+    Parameters
+    ----------
+    motor_kw : float, optional
+        Motor peak power, kW; none or zero gives the baseline car.
+    battery_kwh : float, optional
+        Battery energy of a hybrid, kWh (default 1.2).
+    accessory_w : float, optional
+        Electrical accessory load, W (default 300).
+    """
+    car = hybrid(motor_kw, battery_kwh) if motor_kw else baseline_car()
+    if accessory_w is not None:
+        if not accessory_w >= 0:
+            raise ComponentError(f"accessory power must be zero or more watts, got {accessory_w!r}")
+        car = replace(car, accessories=replace(car.accessories, power_w=float(accessory_w)))
+    return car
