@@ -1,0 +1,51 @@
+"""``python -m hevcore av --cycle ID [--json]``: the automated-vehicle twin of one built-in trip."""
+
+from __future__ import annotations
+
+import argparse
+import json
+
+from hevcore.av.twin import AVTwin
+from hevcore.av.twin_cache import get_twin
+from hevcore.cycles import DriveCycle, get_cycle
+
+
+def configure(parser: argparse.ArgumentParser) -> None:
+    """Declare the options of ``av``."""
+    parser.add_argument("--cycle", required=True, metavar="ID",
+                        help="built-in cycle id (see: python -m hevcore cycles)")
+    parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+
+
+def _driving_record(cycle: DriveCycle) -> dict[str, float]:
+    stats = cycle.stats
+    return {"distance_km": round(stats.distance_km, 4), "mean_accel_mps2": round(stats.mean_accel_mps2, 4),
+            "mean_decel_mps2": round(stats.mean_decel_mps2, 4)}
+
+
+def twin_record(twin: AVTwin) -> dict[str, object]:
+    """The command line's JSON record of a twin (keys fixed by DESIGN.md)."""
+    return {"cycle": twin.human.id, "human": _driving_record(twin.human), "av": _driving_record(twin.cycle),
+            "min_gap_m": round(float(twin.gap_m.min()), 3), "max_gap_m": round(float(twin.gap_m.max()), 3),
+            "max_window_violation_m": round(twin.max_window_violation_m, 6), "solve_s": round(twin.solve_s, 4)}
+
+
+def _print_twin(twin: AVTwin, record: dict[str, object]) -> None:
+    print(f"{twin.human.id}: {twin.human.name}, {twin.human.duration_s:.0f} s")
+    print(f"{'':6s} {'km':>8s} {'accel m/s^2':>12s} {'decel m/s^2':>12s}")
+    for label in ("human", "av"):
+        row = record[label]
+        print(f"{label:6s} {row['distance_km']:8.3f} {row['mean_accel_mps2']:12.3f} {row['mean_decel_mps2']:12.3f}")
+    print(f"gap to the lead {record['min_gap_m']:.1f}-{record['max_gap_m']:.1f} m, window violation "
+          f"{record['max_window_violation_m']:.2e} m, slack {twin.slack.max_m:.2e} m, {record['solve_s']:.3f} s")
+
+
+def run(args: argparse.Namespace) -> int:
+    """Print the twin of ``--cycle``; an unknown id raises ``CycleError``."""
+    twin = get_twin(get_cycle(args.cycle))
+    record = twin_record(twin)
+    if args.json:
+        print(json.dumps(record, indent=1))
+    else:
+        _print_twin(twin, record)
+    return 0
