@@ -11,7 +11,7 @@ from numba import njit
 
 
 @njit(cache=True, nogil=True)
-def _segment(axis: np.ndarray, x: float) -> tuple[int, float]:
+def segment(axis: np.ndarray, x: float) -> tuple[int, float]:
     """Index i and weight w with x = (1 - w) axis[i] + w axis[i + 1], clamped to the table."""
     n = axis.size
     if x <= axis[0]:
@@ -31,17 +31,23 @@ def _segment(axis: np.ndarray, x: float) -> tuple[int, float]:
 @njit(cache=True, nogil=True)
 def interp1(axis: np.ndarray, values: np.ndarray, x: float) -> float:
     """Piecewise-linear value of the curve ``values(axis)`` at ``x``."""
-    i, w = _segment(axis, x)
+    i, w = segment(axis, x)
     return (1.0 - w) * values[i] + w * values[i + 1]
+
+
+@njit(cache=True, nogil=True)
+def bilinear(table: np.ndarray, i: int, wx: float, j: int, wy: float) -> float:
+    """Bilinear blend of the cell (i, j) of ``table`` with weights from ``segment``."""
+    return ((1.0 - wx) * ((1.0 - wy) * table[i, j] + wy * table[i, j + 1])
+            + wx * ((1.0 - wy) * table[i + 1, j] + wy * table[i + 1, j + 1]))
 
 
 @njit(cache=True, nogil=True)
 def interp2(x_axis: np.ndarray, y_axis: np.ndarray, table: np.ndarray, x: float, y: float) -> float:
     """Bilinear value of ``table[i, j] = f(x_axis[i], y_axis[j])`` at ``(x, y)``."""
-    i, wx = _segment(x_axis, x)
-    j, wy = _segment(y_axis, y)
-    return ((1.0 - wx) * ((1.0 - wy) * table[i, j] + wy * table[i, j + 1])
-            + wx * ((1.0 - wy) * table[i + 1, j] + wy * table[i + 1, j + 1]))
+    i, wx = segment(x_axis, x)
+    j, wy = segment(y_axis, y)
+    return bilinear(table, i, wx, j, wy)
 
 
 @njit(cache=True, nogil=True)
@@ -64,11 +70,10 @@ def _interp2_flat(x_axis, y_axis, table, x, y):
 def _interp2_rows(x_axis, y_axis, table, x, y):
     out = np.empty(y.shape)
     for r in range(x.size):
-        i, wx = _segment(x_axis, x[r])
+        i, wx = segment(x_axis, x[r])
         for c in range(y.shape[1]):
-            j, wy = _segment(y_axis, y[r, c])
-            out[r, c] = ((1.0 - wx) * ((1.0 - wy) * table[i, j] + wy * table[i, j + 1])
-                         + wx * ((1.0 - wy) * table[i + 1, j] + wy * table[i + 1, j + 1]))
+            j, wy = segment(y_axis, y[r, c])
+            out[r, c] = bilinear(table, i, wx, j, wy)
     return out
 
 

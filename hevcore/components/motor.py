@@ -22,10 +22,27 @@ from functools import lru_cache
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from hevcore.components.parameter_file import ParameterFile
 from hevcore.components.torque_converter import RPM
 from hevcore.errors import ComponentError
+
+
+@njit(cache=True, nogil=True)
+def electric_power(torque_nm: float, speed_radps: float, copper_w_per_nm2: float, speed_loss_w: float) -> float:
+    """P_m = T w + L(w, T) (eq. 13), W, with L split into copper loss and the speed-only losses; 0 at zero torque."""
+    if torque_nm == 0.0:
+        return 0.0
+    return torque_nm * (speed_radps + copper_w_per_nm2 * torque_nm) + speed_loss_w
+
+
+@njit(cache=True, nogil=True)
+def _electric_power_flat(torque, speed, copper, speed_loss):
+    out = np.empty(torque.size)
+    for i in range(torque.size):
+        out[i] = electric_power(torque[i], speed[i], copper, speed_loss[i])
+    return out
 
 
 @dataclass(frozen=True)
@@ -107,9 +124,11 @@ class ElectricMachine:
         Speed-only losses are computed on ``speed_radps`` before broadcasting, which keeps large tables cheap.
         """
         w = np.asarray(speed_radps, dtype=float)
-        torque = np.asarray(torque_nm, dtype=float)
-        power = torque * (w + self.copper_loss_w_per_nm2 * torque) + self.speed_loss_w(w)
-        return np.where(torque == 0.0, 0.0, power)
+        loss = self.speed_loss_w(w)
+        w, torque, loss = np.broadcast_arrays(w, np.asarray(torque_nm, dtype=float), loss)
+        flat = _electric_power_flat(np.ascontiguousarray(torque).ravel(), np.ascontiguousarray(w).ravel(),
+                                    self.copper_loss_w_per_nm2, np.ascontiguousarray(loss).ravel())
+        return flat.reshape(torque.shape)
 
     def efficiency(self, speed_radps, torque_nm):
         """Efficiency eta_m(w, T): mechanical out over electrical in when motoring, the reverse when generating.

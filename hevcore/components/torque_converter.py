@@ -6,13 +6,30 @@ from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
-from hevcore.components.grid_lookup import curve
+from hevcore.components.grid_lookup import interp1
 from hevcore.components.parameter_file import ParameterFile
 from hevcore.errors import ComponentError
 
 RPM = np.pi / 30.0
 """One rpm in rad/s."""
+
+
+@njit(cache=True, nogil=True)
+def slip_torques(speed_ratio_axis, torque_ratio, k_factor, pump_speed_radps, speed_ratio):
+    """Pump and turbine torque, tau_tcp = (omega_pump / K(SR))^2 and tau_tct = tau_tcp TR(SR) (eq. 6b-c), N m."""
+    pump = (pump_speed_radps / interp1(speed_ratio_axis, k_factor, speed_ratio)) ** 2
+    return pump, pump * interp1(speed_ratio_axis, torque_ratio, speed_ratio)
+
+
+@njit(cache=True, nogil=True)
+def _slip_torques_flat(speed_ratio_axis, torque_ratio, k_factor, pump_speed, speed_ratio):
+    pump = np.empty(pump_speed.size)
+    turbine = np.empty(pump_speed.size)
+    for i in range(pump_speed.size):
+        pump[i], turbine[i] = slip_torques(speed_ratio_axis, torque_ratio, k_factor, pump_speed[i], speed_ratio[i])
+    return pump, turbine
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,15 +53,20 @@ class TorqueConverter:
     k_factor: np.ndarray
     impeller_inertia_kgm2: float
 
+    def torques_nm(self, pump_speed_radps, speed_ratio):
+        """Pump and turbine torque at a pump speed and speed ratio (eq. 6b-c), N m, arrays of the broadcast shape."""
+        w, sr = np.broadcast_arrays(np.asarray(pump_speed_radps, dtype=float), np.asarray(speed_ratio, dtype=float))
+        pump, turbine = _slip_torques_flat(self.speed_ratio, self.torque_ratio, self.k_factor,
+                                           np.ascontiguousarray(w).ravel(), np.ascontiguousarray(sr).ravel())
+        return pump.reshape(w.shape), turbine.reshape(w.shape)
+
     def pump_torque_nm(self, pump_speed_radps, speed_ratio):
         """Torque the pump absorbs, tau_tcp = (omega_pump / K(SR))^2 (eq. 6b), N m."""
-        k = curve(self.speed_ratio, self.k_factor, speed_ratio)
-        return (np.asarray(pump_speed_radps, dtype=float) / k) ** 2
+        return self.torques_nm(pump_speed_radps, speed_ratio)[0]
 
     def turbine_torque_nm(self, pump_speed_radps, speed_ratio):
         """Torque the turbine delivers, tau_tct = tau_tcp TR(SR) (eq. 6c), N m."""
-        return self.pump_torque_nm(pump_speed_radps, speed_ratio) * curve(self.speed_ratio, self.torque_ratio,
-                                                                         speed_ratio)
+        return self.torques_nm(pump_speed_radps, speed_ratio)[1]
 
 
 def load_torque_converter(path: str | Path = "torque_converter") -> TorqueConverter:

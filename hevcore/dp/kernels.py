@@ -38,6 +38,7 @@ MAX_SEGMENT_SOC = 0.2
 """Longest stretch of SoC over which the displacement is modelled by one quadratic."""
 
 _FAST = dict(cache=True, nogil=True, fastmath=True, error_model="numpy", boundscheck=False)
+_INLINE = dict(_FAST, inline="always")
 
 
 @njit(cache=True, nogil=True)
@@ -92,7 +93,7 @@ def soc_segments(soc_lo, soc_step, n_soc, bat_soc):
     return seg
 
 
-@njit(**_FAST)
+@njit(**_INLINE)
 def _one_cell(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
     """For grid points t in [t0, t1) landing in cell t - s: w[w0 + t] = min(w[w0 + t], f + V interpolated).
 
@@ -114,7 +115,7 @@ def _one_cell(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
         w[out + i] = min(w[out + i], f32 + lo + frac * (hi - lo))
 
 
-@njit(**_FAST)
+@njit(**_INLINE)
 def _three_cells(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
     """As ``_one_cell``, for a stretch whose landing cell moves by one either way within it."""
     if t1 <= t0:
@@ -186,53 +187,128 @@ def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_c
 
 @njit(**_FAST)
 def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uoc, r_dis, r_chg, scale,
-          p_max, p_min, p_max_all, p_min_all, disp):
+          p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator, v_falls):
     """Relax one landing row: W(t) = min(W(t), min_j fuel[k, g, m, j] + V(SoC_t after power[k, g, m, j] + extra)).
 
     ``w0`` and ``v0`` locate grid point 0 of the row in the flat arrays ``w`` and ``v`` (both padded with ``PAD``
     infeasible cells each side). ``scale`` converts a current into SoC grid cells over one step. Within each
     segment of ``seg`` the displacement is the quadratic through its exact values at the segment's ends and middle.
-    ``disp`` (3 x segments, J) is scratch space.
+
+    Where the cost-to-go row never rises with SoC (``v_falls``), a level j that another level j' dominates (no more
+    fuel and no more battery power, so it lands at least as high) cannot win wherever j' lands on the grid; it is
+    then relaxed only in the band at the top of the window where j' would overshoot it. This changes no value.
+    ``seg_inverse`` holds ``segment_inverses(seg)``; ``disp`` (3 x segments, J) and ``dominator`` (J) are scratch.
     """
     _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale)
-    for q in range(seg.shape[0]):
-        a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
-        for j in range(n_lev):
-            p = power[k, g, m, j] + extra_power
-            f = fuel[k, g, m, j]
-            if (p > p_max_all) | (p < p_min_all):
-                # Near the current limits some grid points cannot take p at all; rare, so done exactly.
-                if q == 0:
-                    _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r_dis if p >= 0.0 else r_chg, scale,
-                                    p_max, p_min)
+    n_seg = seg.shape[0]
+    _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls)
+    for j in range(n_lev):
+        p = power[k, g, m, j] + extra_power
+        f = fuel[k, g, m, j]
+        if (p > p_max_all) | (p < p_min_all):
+            # Near the current limits some grid points cannot take p at all; rare, so done exactly.
+            _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r_dis if p >= 0.0 else r_chg, scale, p_max, p_min)
+            continue
+        band = 0
+        if dominator[j] >= 0:
+            if power[k, g, m, dominator[j]] + extra_power >= 0.0:
+                # A dominator that discharges lands at or below where it starts: always on the grid.
                 continue
-            d0, dm, de = disp[3 * q, j], disp[3 * q + 1, j], disp[3 * q + 2, j]
-            c1 = c2 = 0.0
-            if b > a:
-                ue = b - a
-                if mid > a:
-                    um = mid - a
-                    c2 = ((de - d0) / ue - (dm - d0) / um) / (ue - um)
-                    c1 = (dm - d0) / um - c2 * um
-                else:
-                    c1 = (de - d0) / ue
-            # Range of the displacement over the segment: at its ends and at the vertex of the quadratic.
-            d_hi, d_lo = max(d0, de), min(d0, de)
-            if c2 != 0.0:
-                u_v = -c1 / (2.0 * c2)
-                if 0.0 < u_v < b - a:
-                    d_v = d0 + u_v * (c1 + u_v * c2)
-                    d_hi, d_lo = max(d_hi, d_v), min(d_lo, d_v)
-            s = a - int(np.floor(a - d0))
-            frac_lo, frac_hi = s - d_hi, s - d_lo
-            # Interpolating in cell t - s may read the padding: t - s runs over [-1, n_soc - 1].
-            t0, t1 = max(a, s - 1), min(b + 1, n_soc + s)
-            if frac_lo >= 0.0 and frac_hi < 1.0:
+            # The dominator overshoots the top where t - d(t) > n_soc - 1; two cells of margin cover the slow
+            # change of d across the band and the padded top cell.
+            band = max(0, int(np.floor(n_soc - 1 + disp[3 * n_seg - 1, dominator[j]])) - 2)
+        for q in range(n_seg):
+            a, b = seg[q, 0], seg[q, 2]
+            if b < band:
+                continue
+            d0, c1, c2, case, s, t0, t1 = _fit_segment(seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2], a,
+                                                       seg[q, 1], b, disp[3 * q, j], disp[3 * q + 1, j],
+                                                       disp[3 * q + 2, j], n_soc)
+            t0 = max(t0, band)
+            if case == 0:
                 _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
-            elif frac_lo >= -1.0 and frac_hi < 2.0:
+            elif case == 1:
                 _three_cells(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
             else:
-                _any_cell(w, w0, v, v0, f, d0, c1, c2, a, a, b + 1, n_soc)
+                _any_cell(w, w0, v, v0, f, d0, c1, c2, a, max(a, band), b + 1, n_soc)
+
+
+@njit(**_FAST)
+def _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls):
+    """dominator[j]: a level with no more fuel and no more power than level j (and less of one), or -1.
+
+    Fuel never rises with the level (more motor torque, less engine torque), so the levels above j burn no more:
+    one downward sweep keeps the least power above. Levels of equal fuel (the engine at its fuel floor or closed
+    throttle) dominate each other by power, found by an upward sweep. Only levels within the current limits at
+    every SoC may dominate, and nothing is dominated unless the cost-to-go row never rises (``v_falls``).
+    """
+    for j in range(n_lev):
+        dominator[j] = -1
+    if not v_falls or n_lev < 2:
+        return
+    best = -1
+    for j in range(n_lev - 1, -1, -1):
+        p = power[k, g, m, j] + extra_power
+        if best >= 0 and power[k, g, m, best] + extra_power <= p:
+            dominator[j] = best
+        if (p <= p_max_all) & (p >= p_min_all) & (best < 0 or p < power[k, g, m, best] + extra_power):
+            best = j
+    run_start, run_best = 0, -1
+    for j in range(n_lev):
+        if fuel[k, g, m, j] != fuel[k, g, m, run_start]:
+            run_start, run_best = j, -1
+        p = power[k, g, m, j] + extra_power
+        if dominator[j] < 0 and run_best >= 0 and power[k, g, m, run_best] + extra_power < p:
+            dominator[j] = run_best
+        if (p <= p_max_all) & (p >= p_min_all) & (run_best < 0 or p < power[k, g, m, run_best] + extra_power):
+            run_best = j
+
+
+@njit(**_FAST)
+def _never_rises(v, start, n):
+    """Whether v[start:start + n] is non-increasing (one branch-free pass, which vectorises)."""
+    rises = 0
+    for i in range(start, start + n - 1):
+        rises += v[i + 1] > v[i]
+    return rises == 0
+
+
+@njit(**_FAST)
+def segment_inverses(seg):
+    """Per segment: 1 / (end - start), 1 / (middle - start), 1 / (end - middle) (zero where undefined)."""
+    out = np.zeros((seg.shape[0], 3))
+    for q in range(seg.shape[0]):
+        a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
+        if b > a:
+            out[q, 0] = 1.0 / (b - a)
+        if mid > a:
+            out[q, 1] = 1.0 / (mid - a)
+            out[q, 2] = 1.0 / (b - mid)
+    return out
+
+
+@njit(**_INLINE)
+def _fit_segment(inv_end, inv_mid, inv_rest, a, mid, b, d0, dm, de, n_soc):
+    """The quadratic displacement d0 + c1 u + c2 u^2 (u = t - a) through its values at the segment's start,
+    middle and end; the landing offset s at the start; whether every point lands in cell t - s (case 0), within
+    one cell of it (1) or further (2); and the points [t0, t1) whose interpolation stays within the padding."""
+    c1 = c2 = 0.0
+    if mid > a:
+        slope_end, slope_mid = (de - d0) * inv_end, (dm - d0) * inv_mid
+        c2 = (slope_end - slope_mid) * inv_rest
+        c1 = slope_mid - c2 * (mid - a)
+    elif b > a:
+        c1 = (de - d0) * inv_end
+    # Range of the displacement over the segment: at its ends and, if inside, at the vertex of the quadratic.
+    d_hi, d_lo = max(d0, de), min(d0, de)
+    if c1 * (c1 + 2.0 * c2 * (b - a)) < 0.0:
+        d_v = d0 - c1 * c1 / (4.0 * c2)
+        d_hi, d_lo = max(d_hi, d_v), min(d_lo, d_v)
+    s = a - int(np.floor(a - d0))
+    frac_lo, frac_hi = s - d_hi, s - d_lo
+    case = 0 if (frac_lo >= 0.0 and frac_hi < 1.0) else (1 if (frac_lo >= -1.0 and frac_hi < 2.0) else 2)
+    # Interpolating in cell t - s may read the padding: t - s runs over [-1, n_soc - 1].
+    return d0, c1, c2, case, s, max(a, s - 1), min(b + 1, n_soc + s)
 
 
 @njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
@@ -284,6 +360,8 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
     w_run = np.full(layer, INFEASIBLE, np.float32)
     w_start = np.full(layer, INFEASIBLE, np.float32)
     disp = np.empty((3 * seg.shape[0], n_levels_max))
+    seg_inverse = segment_inverses(seg)
+    dominator = np.empty(n_levels_max, np.int64)
     zero = np.zeros((1, 1, 1, 1))
     for k in range(n_steps - 1, -1, -1):
         next_layer = (k + 1) * layer
@@ -297,11 +375,13 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
                     for j in range(n_lev):
                         w_run[row] = min(w_run[row], fuel[k, g, m, j] + value[next_layer + row])
                     continue
+                falls = n_lev > 1 and _never_rises(value, next_layer + row, n_soc)
                 relax(w_run, row, fuel, power, k, g, m, n_lev, 0.0, value, next_layer + row, n_soc, seg, uoc,
-                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp)
+                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator, falls)
                 if mode_on[m] and has_off and n_lev > 0:
                     relax(w_start, row, zero, zero, 0, 0, 0, 1, start_power, w_run, row, n_soc, seg, uoc,
-                          r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp)
+                          r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator,
+                          False)
         here = k * layer
         for prev in range(n_gears * n_modes):
             out = here + prev * width

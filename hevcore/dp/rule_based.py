@@ -121,7 +121,7 @@ def _hybrid_choice(k, gear, mode, soc, tables, demand, battery, settings, thermo
             if fits(ENGINE_OFF, j):
                 return ENGINE_OFF, j
         raise InfeasibleError(f"the rule-based controller finds no feasible control at t = {k} s")
-    motor = tables.motor_torque_nm[k, gear, ENGINE_ON, :n_on]
+    motor = tables.motor_torque_nm(k, gear, ENGINE_ON, np.arange(n_on))
     if soc > thermostat.assist_above:
         order = np.argsort(-motor)
     elif soc < thermostat.charge_below:

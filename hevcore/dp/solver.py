@@ -124,16 +124,22 @@ def solve(speed_mps: np.ndarray, powertrain: Powertrain, settings: ControlSettin
     InfeasibleError
         When the car cannot follow the trip or cannot end it charge-sustaining.
     """
+    return solve_with(backward_pass, forward_pass, speed_mps, powertrain, settings)
+
+
+def solve_with(backward, forward, speed_mps: np.ndarray, powertrain: Powertrain,
+               settings: ControlSettings | None = None) -> Solution:
+    """``solve`` with given backward and forward passes (the compiled kernels, or the NumPy reference)."""
     settings = settings or default_settings()
     t0 = time.perf_counter()
     problem = set_up(speed_mps, powertrain, settings)
     (fuel, power, levels, mode_on), bat, (dt, alpha, beta, start_power) = problem.kernel_args
     soc_lo, soc_step, n_soc = problem.soc_grid
     t1 = time.perf_counter()
-    value = backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, problem.soc_target_index,
+    value = backward(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, problem.soc_target_index,
                           *bat, dt, alpha, beta, start_power)
     t2 = time.perf_counter()
-    gears, modes, lev, soc, objective, stuck = forward_pass(value, fuel, power, levels, mode_on, soc_lo, soc_step,
+    gears, modes, lev, soc, objective, stuck = forward(value, fuel, power, levels, mode_on, soc_lo, soc_step,
                                                  settings.soc_initial, 0, problem.initial_mode, *bat, dt, alpha,
                                                  beta, start_power)
     if stuck >= 0:

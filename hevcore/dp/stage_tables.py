@@ -17,7 +17,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
+from hevcore.components.grid_lookup import bilinear, segment
+from hevcore.components.motor import electric_power
 from hevcore.cycles.drive_cycle import STEP_S
 from hevcore.powertrain.backward import DrivelineDemand
 from hevcore.powertrain.configuration import Powertrain
@@ -35,7 +38,13 @@ class StageTables:
         Whether engine state m has the engine running: ``[True]`` for the baseline car, ``[False, True]`` else.
     levels : ndarray of int (N, G, M)
         Number of distinct torque levels; 0 where that gear and engine state cannot follow the trace.
-    motor_torque_nm, engine_torque_nm : ndarray (N, G, M, J)
+    fraction : ndarray (J,)
+        Position of each level in its range, 0 to 1.
+    lowest_motor_torque_nm, motor_torque_span_nm : ndarray (N, G, M)
+        Level j has motor torque lowest + span x fraction[j] (``motor_torque_nm``).
+    engine_floor_torque_nm, required_torque_nm : ndarray (N, G, M)
+        The engine's closed-throttle torque (zero when off) and the torque the shaft needs from engine and motor
+        together, tau_cp plus the alternator's load (``engine_torque_nm``).
     fuel_g : ndarray (N, G, M, J)
         Fuel burnt over the step (fuel rate times step), g.
     battery_power_w : ndarray (N, G, M, J)
@@ -50,8 +59,11 @@ class StageTables:
 
     mode_on: np.ndarray
     levels: np.ndarray
-    motor_torque_nm: np.ndarray
-    engine_torque_nm: np.ndarray
+    fraction: np.ndarray
+    lowest_motor_torque_nm: np.ndarray
+    motor_torque_span_nm: np.ndarray
+    engine_floor_torque_nm: np.ndarray
+    required_torque_nm: np.ndarray
     fuel_g: np.ndarray
     battery_power_w: np.ndarray
     shaft_speed_radps: np.ndarray
@@ -61,6 +73,16 @@ class StageTables:
     @property
     def shape(self) -> tuple[int, int, int, int]:
         return self.fuel_g.shape
+
+    def motor_torque_nm(self, k, g, m, j):
+        """Motor torque of level j, N m (indices broadcast)."""
+        return self.lowest_motor_torque_nm[k, g, m] + self.motor_torque_span_nm[k, g, m] * self.fraction[j]
+
+    def engine_torque_nm(self, k, g, m, j):
+        """Engine torque of level j, tau_e = max(tau_e^min, tau_cp - tau_m) (eq. 10), N m; zero when off."""
+        torque = np.maximum(self.engine_floor_torque_nm[k, g, m],
+                            self.required_torque_nm[k, g, m] - self.motor_torque_nm(k, g, m, j))
+        return np.where(self.mode_on[m], torque, 0.0)
 
 
 def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_levels: int) -> StageTables:
@@ -105,22 +127,47 @@ def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_l
 
     fraction = np.linspace(0.0, 1.0, n_levels) if n_levels > 1 else np.zeros(1)
     span = np.where(feasible & ~single, hi - lo, 0.0)
-    motor_torque = np.where(feasible, lo, 0.0)[..., None] + span[..., None] * fraction
-    running = ENGINE_ON if hybrid else 0
-    engine_torque = np.zeros_like(motor_torque)
-    engine_torque[:, :, running] = np.maximum(e_min[:, :, running, None],
-                                              required[:, :, running, None] - motor_torque[:, :, running])
-    n_steps, n_gears = speed.shape[:2]
-    rate = engine.fuel_rate_rows_gps(speed[:, :, running].reshape(-1),
-                                     engine_torque[:, :, running].reshape(n_steps * n_gears, n_levels))
-    fuel = np.zeros_like(motor_torque)
-    fuel[:, :, running] = rate.reshape(n_steps, n_gears, n_levels) * STEP_S
-    fuel[~feasible] = 0.0
     if hybrid:
-        power = motor.electric_power_w(speed[..., None], motor_torque)
-        power += powertrain.accessories.power_w
+        copper, speed_loss, accessory_w = motor.copper_loss_w_per_nm2, motor.speed_loss_w(speed), \
+            powertrain.accessories.power_w
     else:
-        power = np.zeros_like(motor_torque)
-    return StageTables(mode_on=mode_on, levels=levels, motor_torque_nm=motor_torque, engine_torque_nm=engine_torque,
+        copper, speed_loss, accessory_w = 0.0, np.zeros_like(speed), 0.0
+    lowest = np.where(feasible, lo, 0.0)
+    fuel, power = _fill_controls(
+        lowest, span, levels, mode_on, e_min, required, speed, fraction, hybrid, copper, speed_loss, accessory_w,
+        engine.fuel_speed_radps, engine.fuel_torque_nm, engine.fuel_rate_table_gps, engine.min_fuel_rate_gps, STEP_S)
+    return StageTables(mode_on=mode_on, levels=levels, fraction=fraction, lowest_motor_torque_nm=lowest,
+                       motor_torque_span_nm=span, engine_floor_torque_nm=e_min, required_torque_nm=required,
                        fuel_g=fuel, battery_power_w=power, shaft_speed_radps=speed, crank_torque_nm=crank,
                        accessory_torque_nm=accessory)
+
+
+@njit(cache=True, nogil=True)
+def _fill_controls(lo, span, levels, mode_on, e_min, required, speed, fraction, hybrid, copper, speed_loss,
+                   accessory_w, fuel_speed, fuel_torque, fuel_table, fuel_floor, dt):
+    """Fuel over the step (eq. 10, 12) and battery power (eq. 13, 17a) of every distinct level (zero beyond);
+    one pass, the fuel map's speed cell found once per step, gear and engine state."""
+    n_steps, n_gears, n_modes = lo.shape
+    n_levels = fraction.size
+    fuel = np.zeros((n_steps, n_gears, n_modes, n_levels))
+    power = np.zeros_like(fuel)
+    for k in range(n_steps):
+        for g in range(n_gears):
+            for m in range(n_modes):
+                if levels[k, g, m] == 0:
+                    continue
+                w = speed[k, g, m]
+                i, wx = segment(fuel_speed, w)
+                c = fuel_torque.size - 2
+                for j in range(levels[k, g, m]):
+                    tm = lo[k, g, m] + span[k, g, m] * fraction[j]
+                    if mode_on[m]:
+                        te = max(e_min[k, g, m], required[k, g, m] - tm)
+                        # Engine torque falls as the level rises: walk down the torque axis, not search it.
+                        while c > 0 and fuel_torque[c] > te:
+                            c -= 1
+                        wy = min(max((te - fuel_torque[c]) / (fuel_torque[c + 1] - fuel_torque[c]), 0.0), 1.0)
+                        fuel[k, g, m, j] = max(bilinear(fuel_table, i, wx, c, wy), fuel_floor) * dt
+                    if hybrid:
+                        power[k, g, m, j] = electric_power(tm, w, copper, speed_loss[k, g, m]) + accessory_w
+    return fuel, power

@@ -62,8 +62,8 @@ def simulate_trace(demand: DrivelineDemand, tables: StageTables, gear_index: np.
     on = tables.mode_on[m]
     previous_on = tables.mode_on[np.concatenate([[initial_mode], m[:-1]])]
     start = on & ~previous_on
-    motor_torque = tables.motor_torque_nm[k, g, m, j]
-    engine_torque = tables.engine_torque_nm[k, g, m, j]
+    motor_torque = tables.motor_torque_nm(k, g, m, j)
+    engine_torque = tables.engine_torque_nm(k, g, m, j)
     shaft_speed = tables.shaft_speed_radps[k, g, m]
     crank = tables.crank_torque_nm[k, g, m]
     accessory = tables.accessory_torque_nm[k, g, m]

@@ -13,7 +13,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hevcore.components.grid_lookup import curve
+from numba import njit
+
+from hevcore.components.grid_lookup import interp1
+from hevcore.components.torque_converter import slip_torques
 from hevcore.cycles.drive_cycle import STEP_S
 from hevcore.powertrain.configuration import Powertrain
 
@@ -109,11 +112,10 @@ def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> Drivelin
     gearbox_torque = box.input_torque_nm(wheel_torque, gear_index)
 
     accessory_w = 0.0 if powertrain.is_hybrid else powertrain.accessories.alternator_shaft_power_w
-    nominal = np.maximum(gearbox_speed, eng.idle_speed_radps)
-    engine_speed = _launch_speed(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w)
+    engine_speed, crank, turbine = _engine_on(
+        gearbox_speed, gearbox_torque, eng.idle_speed_radps, eng.max_speed_radps, accessory_w, tc.speed_ratio,
+        tc.torque_ratio, tc.k_factor, eng.full_load_speed_radps, eng.full_load_torque_nm)
     locked = engine_speed <= gearbox_speed
-    crank, turbine = _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc)
-    crank = np.where(locked, gearbox_torque, crank)
     delivered = np.maximum(turbine, gearbox_torque)
     converter_loss = np.where(locked, 0.0, crank * engine_speed - delivered * gearbox_speed)
     converter_brake = np.where(locked, 0.0, (delivered - gearbox_torque) * gearbox_speed)
@@ -125,60 +127,67 @@ def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> Drivelin
     )
 
 
-def _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc):
-    """Shaft and turbine torque with the converter slipping (eq. 6-7, second and third case), N m."""
-    speed_ratio = np.minimum(gearbox_speed / engine_speed, 1.0)
-    pump = tc.pump_torque_nm(engine_speed, speed_ratio)
-    turbine = pump * curve(tc.speed_ratio, tc.torque_ratio, speed_ratio)
-    return pump + np.maximum(0.0, gearbox_torque - turbine), turbine
+@njit(cache=True, nogil=True)
+def _slipping(speed, gearbox_speed, gearbox_torque, sr_axis, tr, k):
+    """Shaft and turbine torque with the converter slipping at engine speed ``speed`` (eq. 6-7), N m."""
+    pump, turbine = slip_torques(sr_axis, tr, k, speed, min(gearbox_speed / speed, 1.0))
+    return pump + max(0.0, gearbox_torque - turbine), turbine
 
 
-def _launch_speed(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w, iterations=40):
-    """Engine speed with the engine on: max(omega_g, idle) (eq. 4), or higher on a hard launch.
+@njit(cache=True, nogil=True)
+def _shortfall(speed, gearbox_speed, gearbox_torque, accessory_w, sr_axis, tr, k, fl_speed, fl_torque):
+    """Shaft torque the engine would need beyond its full load at ``speed`` with the converter slipping, N m."""
+    crank, _ = _slipping(speed, gearbox_speed, gearbox_torque, sr_axis, tr, k)
+    return crank + accessory_w / speed - interp1(fl_speed, fl_torque, speed)
 
-    At that speed the engine must carry the gearbox torque, plus the converter's pump torque while it slips
-    (eq. 7). On a hard launch this exceeds full-load torque, and the study's model has no solution; a real
-    converter then slips and lets the engine rev up. Up to the speed at which the turbine alone carries the
-    gearbox torque, the shaft torque of eq. 7 falls as the engine speed rises, while full-load torque grows.
-    Where the engine alone (with the alternator of the baseline car) cannot carry the step at the speed of eq. 4,
-    its speed is raised, by bisection on that interval, to the lowest at which it can, the converter slipping.
-    Beyond the interval the pump torque only grows, so if even its end is short the step stays infeasible.
+
+@njit(cache=True, nogil=True)
+def _engine_on(gearbox_speed, gearbox_torque, idle, top, accessory_w, sr_axis, tr, k, fl_speed, fl_torque,
+               iterations=12):
+    """Engine speed, shaft torque tau_cp and turbine torque with the engine on, for every step and gear.
+
+    The engine turns at max(omega_g, idle) (eq. 4); the converter locks when omega_g reaches idle, else slips at
+    idle (eq. 7). On a hard launch the engine then cannot carry the shaft torque, and the study's model has no
+    solution; a real converter slips and lets the engine rev up. Up to the speed at which the turbine alone
+    carries the gearbox torque, the shaft torque of eq. 7 falls as the engine speed rises, while full-load torque
+    grows; so where the engine alone (with the alternator of the baseline car) cannot carry the step at the speed
+    of eq. 4, its speed is raised, by bisection on that interval, to the lowest at which it can, the converter
+    slipping. Beyond the interval the pump torque only grows: if even its end is short, eq. 4 stands and the
+    stage tables rule the step out.
     """
-    locked = nominal <= gearbox_speed
-    need = np.where(locked, gearbox_torque + accessory_w / nominal - eng.max_torque_nm(nominal),
-                    _shortfall(nominal, gearbox_speed, gearbox_torque, tc, eng, accessory_w))
-    hard = need > 0
-    if not hard.any():
-        return nominal
-    start, g_speed, g_torque = nominal[hard], gearbox_speed[hard], gearbox_torque[hard]
-
-    def turbine_surplus(speed):
-        ratio = np.minimum(g_speed / speed, 1.0)
-        return tc.turbine_torque_nm(speed, ratio) - g_torque
-
-    balance = _bisect(turbine_surplus, start, eng.max_speed_radps, iterations)
-    feasible = _shortfall(balance, g_speed, g_torque, tc, eng, accessory_w) <= 0
-    raised = _bisect(lambda speed: -_shortfall(speed, g_speed, g_torque, tc, eng, accessory_w),
-                     start, balance, iterations)
-    out = nominal.copy()
-    # An infeasible step keeps the speed of eq. 4; the stage tables then rule it out.
-    out[hard] = np.where(feasible, np.maximum(raised, np.nextafter(start, np.inf)), start)
-    return out
-
-
-def _shortfall(engine_speed, gearbox_speed, gearbox_torque, tc, eng, accessory_w):
-    """Shaft torque the engine would need beyond its full load at this speed, N m."""
-    crank, _ = _slipping_converter(engine_speed, gearbox_speed, gearbox_torque, tc)
-    return crank + accessory_w / engine_speed - eng.max_torque_nm(engine_speed)
-
-
-def _bisect(increasing, lo, hi, iterations):
-    """The smallest x in [lo, hi] with increasing(x) >= 0, elementwise (hi where none)."""
-    lo = np.broadcast_to(np.asarray(lo, dtype=float), np.shape(increasing(np.asarray(hi, dtype=float)))).copy()
-    hi = np.broadcast_to(np.asarray(hi, dtype=float), lo.shape).copy()
-    for _ in range(iterations):
-        mid = 0.5 * (lo + hi)
-        below = increasing(mid) < 0
-        lo = np.where(below, mid, lo)
-        hi = np.where(below, hi, mid)
-    return hi
+    speed = np.empty(gearbox_speed.shape)
+    crank = np.empty(gearbox_speed.shape)
+    turbine = np.zeros(gearbox_speed.shape)
+    for r in range(gearbox_speed.shape[0]):
+        for c in range(gearbox_speed.shape[1]):
+            w_g, t_g = gearbox_speed[r, c], gearbox_torque[r, c]
+            start = max(w_g, idle)
+            if w_g >= idle:
+                short = t_g + accessory_w / start - interp1(fl_speed, fl_torque, start)
+            else:
+                short = _shortfall(start, w_g, t_g, accessory_w, sr_axis, tr, k, fl_speed, fl_torque)
+            w = start
+            if short > 0.0:
+                lo, hi = start, top
+                for _ in range(iterations):
+                    mid = 0.5 * (lo + hi)
+                    if slip_torques(sr_axis, tr, k, mid, min(w_g / mid, 1.0))[1] < t_g:
+                        lo = mid
+                    else:
+                        hi = mid
+                balance = hi
+                if _shortfall(balance, w_g, t_g, accessory_w, sr_axis, tr, k, fl_speed, fl_torque) <= 0.0:
+                    lo, hi = start, balance
+                    for _ in range(iterations):
+                        mid = 0.5 * (lo + hi)
+                        if _shortfall(mid, w_g, t_g, accessory_w, sr_axis, tr, k, fl_speed, fl_torque) > 0.0:
+                            lo = mid
+                        else:
+                            hi = mid
+                    w = max(hi, np.nextafter(start, np.inf))
+            speed[r, c] = w
+            if w <= w_g:
+                crank[r, c] = t_g
+            else:
+                crank[r, c], turbine[r, c] = _slipping(w, w_g, t_g, sr_axis, tr, k)
+    return speed, crank, turbine

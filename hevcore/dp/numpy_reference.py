@@ -1,0 +1,116 @@
+"""The same dynamic programme in plain vectorised NumPy: the correctness oracle and speed baseline of the kernels.
+
+It solves exactly the problem of ``hevcore.dp.kernels`` (same stage tables, grids, penalties, terminal constraint and
+interpolation of the cost-to-go), but evaluates the battery model at every SoC grid point and draws the start
+energy inside the step, as the study states it, with no shortcut. One step is a handful of array operations over
+(start, gear, engine state, torque level, SoC).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hevcore.dp.kernels import FEASIBLE_LIMIT, INFEASIBLE, PAD
+
+
+def numpy_backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_target_index,
+                        bat_soc, bat_ocv, bat_r_dis, bat_r_chg, i_dis_max, i_chg_max, capacity_as, dt,
+                        alpha, beta, start_power):
+    """Cost-to-go V[k, g, m, i] with the layout of ``kernels.backward_pass`` (padded rows); same arguments."""
+    n_steps, n_gears, n_modes, n_levels = fuel.shape
+    soc = soc_lo + soc_step * np.arange(n_soc)
+    uoc = np.interp(soc, bat_soc, bat_ocv)
+    r_dis = np.interp(soc, bat_soc, bat_r_dis)
+    r_chg = np.interp(soc, bat_soc, bat_r_chg)
+    value = np.full((n_steps + 1, n_gears, n_modes, n_soc + 2 * PAD), INFEASIBLE)
+    value[n_steps, :, :, PAD + soc_target_index:PAD + n_soc] = 0.0
+    has_off = not np.all(mode_on)
+    extra = np.array([0.0, start_power]) if has_off else np.array([0.0])
+    level_ok = np.arange(n_levels)[None, None, :] < levels[..., None]
+    grid = np.arange(n_soc, dtype=float)
+    # Which landing (gear, engine state) each previous state may reach, and at what penalty.
+    gear_step = np.abs(np.arange(n_gears)[:, None] - np.arange(n_gears)[None, :])
+    starts = mode_on[None, :] & ~mode_on[:, None]
+    for k in range(n_steps - 1, -1, -1):
+        p = power[k][None, ..., None] + extra[:, None, None, None, None]
+        r = np.where(p >= 0.0, r_dis, r_chg)
+        disc = uoc**2 - 4.0 * p * r
+        current = 2.0 * p / (uoc + np.sqrt(np.maximum(disc, 0.0)))
+        ok = (disc >= 0.0) & (current <= i_dis_max) & (current >= -i_chg_max) & level_ok[k][None, ..., None]
+        if n_soc > 1:
+            x = grid - current * dt / (capacity_as * soc_step)
+            ok &= (x >= -1.0) & (x < n_soc)
+            lo = np.floor(np.where(ok, x, 0.0)).astype(np.int64)
+            frac = np.where(ok, x, 0.0) - lo
+            v = value[k + 1].reshape(n_gears * n_modes, -1)
+            shape = x.shape
+            flat_lo = (lo + PAD).reshape(shape[0], n_gears * n_modes, n_levels * n_soc)
+            v_lo = np.take_along_axis(v[None], flat_lo, axis=2).reshape(shape)
+            v_hi = np.take_along_axis(v[None], flat_lo + 1, axis=2).reshape(shape)
+            future = v_lo + frac * (v_hi - v_lo)
+        else:
+            future = np.broadcast_to(value[k + 1, :, :, PAD][None, :, :, None, None], ok.shape)
+        cost = np.where(ok, fuel[k][None, ..., None] + future, INFEASIBLE)
+        best = cost.min(axis=3)
+        for gp in range(n_gears):
+            for mp in range(n_modes):
+                reach = gear_step[gp] <= 1
+                variant = starts[mp].astype(np.int64) if has_off else np.zeros(n_modes, np.int64)
+                candidates = best[variant[None, :], np.arange(n_gears)[:, None], np.arange(n_modes)[None, :]]
+                penalty = alpha * gear_step[gp][:, None] + beta * starts[mp][None, :]
+                total = np.where(reach[:, None, None], candidates + penalty[..., None], INFEASIBLE)
+                value[k, gp, mp, PAD:PAD + n_soc] = np.minimum(total.min(axis=(0, 1)), INFEASIBLE)
+    return value
+
+
+def numpy_forward_pass(value, fuel, power, levels, mode_on, soc_lo, soc_step, soc0, gear0, mode0,
+                       bat_soc, bat_ocv, bat_r_dis, bat_r_chg, i_dis_max, i_chg_max, capacity_as, dt,
+                       alpha, beta, start_power):
+    """``kernels.forward_pass`` in NumPy: each step's controls evaluated as one array; same arguments and returns."""
+    n_steps, n_gears, n_modes, n_levels = fuel.shape
+    n_soc = value.shape[3] - 2 * PAD
+    gears, modes, lev = (np.zeros(n_steps, np.int64) for _ in range(3))
+    soc = np.full(n_steps + 1, soc0)
+    g_prev, m_prev = gear0, mode0
+    objective = 0.0
+    j = np.arange(n_levels)
+    for k in range(n_steps):
+        g = np.arange(max(g_prev - 1, 0), min(g_prev + 2, n_gears))
+        gg, mm, jj = np.meshgrid(g, np.arange(n_modes), j, indexing="ij")
+        start = mode_on[mm] & ~mode_on[m_prev]
+        ok = jj < levels[k, gg, mm]
+        new_soc = np.full(gg.shape, soc[k])
+        if n_soc > 1:
+            p = power[k, gg, mm, jj] + start * start_power
+            u = np.interp(soc[k], bat_soc, bat_ocv)
+            r = np.where(p >= 0, np.interp(soc[k], bat_soc, bat_r_dis), np.interp(soc[k], bat_soc, bat_r_chg))
+            disc = u * u - 4.0 * p * r
+            current = 2.0 * p / (u + np.sqrt(np.maximum(disc, 0.0)))
+            ok &= (disc >= 0) & (current <= i_dis_max) & (current >= -i_chg_max)
+            new_soc = soc[k] - current * dt / capacity_as
+            x = (new_soc - soc_lo) / soc_step
+            ok &= (x >= -1.0) & (x < n_soc)
+            lo = np.floor(np.where(ok, x, 0.0)).astype(np.int64)
+            rows = value[k + 1, gg, mm]
+            v_lo = np.take_along_axis(rows, (lo + PAD)[..., None], axis=-1)[..., 0]
+            v_hi = np.take_along_axis(rows, (lo + PAD + 1)[..., None], axis=-1)[..., 0]
+            future = v_lo + (np.where(ok, x, 0.0) - lo) * (v_hi - v_lo)
+        else:
+            future = value[k + 1, gg, mm, PAD]
+        stage = fuel[k, gg, mm, jj] + alpha * np.abs(gg - g_prev) + beta * start
+        total = np.where(ok, stage + future, INFEASIBLE)
+        best = int(np.argmin(total))
+        if total.flat[best] >= FEASIBLE_LIMIT:
+            return gears, modes, lev, soc, objective, k
+        gears[k], modes[k], lev[k] = gg.flat[best], mm.flat[best], jj.flat[best]
+        soc[k + 1] = new_soc.flat[best]
+        objective += stage.flat[best]
+        g_prev, m_prev = gears[k], modes[k]
+    return gears, modes, lev, soc, objective, -1
+
+
+def numpy_solve(speed_mps, powertrain, settings=None):
+    """``hevcore.dp.solve`` with these NumPy passes in place of the compiled kernels."""
+    from hevcore.dp.solver import solve_with
+
+    return solve_with(numpy_backward_pass, numpy_forward_pass, speed_mps, powertrain, settings)
