@@ -7,5 +7,6 @@ energy management by dynamic programming, and the study that sweeps motor sizes 
 
 __version__ = "0.1.0"
 
-# Bump whenever a change alters computed numbers; cached and shipped results are keyed by it.
-MODEL_VERSION = "1"
+# Bump whenever a change to the powertrain model, optimiser or study alters computed numbers; cached and shipped
+# study results are keyed by it (automated-vehicle twins have their own version in hevcore.av.twin_cache).
+MODEL_VERSION = "2"

@@ -4,7 +4,7 @@ Usage: python scripts/build_av_twins.py [--workers N] [--check]
 
 With --check nothing is solved or written: it lists the built-in cycles whose shipped twin is missing or stale
 (built from another trace or other settings) and exits 1 if there are any. The file depends only on the cycle
-library, the default AVSettings and hevcore.MODEL_VERSION, so rebuilding it unchanged gives identical bytes.
+library, the default AVSettings and the twin version, so rebuilding it unchanged gives identical bytes.
 """
 
 from __future__ import annotations

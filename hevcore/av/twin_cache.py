@@ -3,7 +3,7 @@
 The shipped file holds, per built-in trip, the AV's speeds on the ``SPEED_RESOLUTION_MPS`` grid (stored as second
 differences, which for these smooth traces compress three times better than the speeds) and any reported slack,
 under a key that hashes the trip's speed trace, every ``AVSettings`` value, the cache format and
-``hevcore.MODEL_VERSION``; a changed trip or parameter misses the cache and is solved afresh instead. The lead is
+``TWIN_VERSION``; a changed trip or parameter misses the cache and is solved afresh instead. The lead is
 not stored: reconstructing it takes about a millisecond. The file is a zip with fixed timestamps, entries in
 id order and integer arrays, so rebuilding it from the same inputs reproduces it byte for byte; it is written to
 a temporary file and renamed into place, so readers never see half a file.
@@ -31,7 +31,6 @@ from typing import Iterable
 import numpy as np
 from tqdm import tqdm
 
-import hevcore
 from hevcore.av.gap_window import WindowSlack
 from hevcore.av.lead_reconstruction import reconstruct_lead
 from hevcore.av.settings import AVSettings
@@ -41,6 +40,8 @@ from hevcore.cycles.drive_cycle import DriveCycle
 
 CACHE_PATH = Path(__file__).resolve().parents[2] / "data" / "cycles" / "av" / "twins.zip"
 CACHE_FORMAT = 1
+# Bump when a change to the twin computation alters twins; the powertrain model has its own MODEL_VERSION.
+TWIN_VERSION = "1"
 MEMORY_CACHE_SIZE = 256
 """Twins kept in memory per process; a twin of a 20-minute trip takes about 100 kB."""
 
@@ -73,7 +74,7 @@ class CachedTwin:
 
 def twin_key(cycle: DriveCycle, settings: AVSettings) -> str:
     """A hash of everything a twin depends on: the trip's speeds, the settings and the model and cache versions."""
-    payload = json.dumps({"format": CACHE_FORMAT, "model_version": hevcore.MODEL_VERSION, "trace": cycle.digest,
+    payload = json.dumps({"format": CACHE_FORMAT, "model_version": TWIN_VERSION, "trace": cycle.digest,
                           "settings": settings.as_dict()}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()[:20]
 
@@ -213,7 +214,7 @@ def write_twin_cache(entries: Iterable[CachedTwin], path: Path = CACHE_PATH) -> 
     entries = sorted(entries, key=lambda entry: entry.cycle_id)
     lengths = [entry.speed_quanta.size for entry in entries]
     offsets = np.concatenate(([0], np.cumsum(lengths)))
-    index = {"format": CACHE_FORMAT, "model_version": hevcore.MODEL_VERSION, "trips": [
+    index = {"format": CACHE_FORMAT, "model_version": TWIN_VERSION, "trips": [
         {"id": entry.cycle_id, "key": entry.key, "offset": int(offset), "samples": int(length),
          "slack": _sparse_slack(entry.slack)} for entry, offset, length in zip(entries, offsets, lengths)]}
     speeds = io.BytesIO()

@@ -1,12 +1,12 @@
 """Electric machines (motor plus inverter): torque curves and a calibrated loss model (study Sec. II, eq. 13).
 
-Loss model, per machine of peak power P, peak torque T_pk and base speed w_b = P / T_pk::
+Loss model, per machine of peak power P, peak torque T_pk and maximum speed w_max::
 
-    L(w, T) = s P [c_cu (T / T_pk)^2 + c_fe (w / w_b)^1.5 + c_w (w / w_b)^3 + c_0]
+    L(w, T) = s P [c_cu (T / T_pk)^2 + c_fe (w / w_max)^1.5 + c_w (w / w_max)^3 + c_0]
 
 copper, iron, windage and a constant inverter loss, with shares c_* common to all machines (data/components/
-motor.toml) and a factor s per machine set so that the best motoring efficiency over the machine's operating
-envelope equals its published peak. Electric power is P_m = T w + L (motoring and generating alike), which is
+motor.toml) and a factor s per machine set so that the best motoring efficiency it reaches in the P2 position
+(up to the crank's speed limit) equals its published peak. Electric power is P_m = T w + L (motoring and generating alike), which is
 the study's P_m = T w eta^(-sgn T) with eta = T w / (T w + L) when motoring and 1 - L / |T w| when generating;
 P_m = 0 at zero torque.
 
@@ -105,7 +105,7 @@ class ElectricMachine:
 
     def speed_loss_w(self, speed_radps):
         """Losses that depend on speed only (iron, windage, inverter), W."""
-        w = np.abs(np.asarray(speed_radps, dtype=float)) / self.base_speed_radps
+        w = np.abs(np.asarray(speed_radps, dtype=float)) / self.max_speed_radps
         c = self.shares
         return self.loss_scale * self.peak_power_w * (c.iron * w**1.5 + c.windage * w**3 + c.inverter)
 
@@ -150,16 +150,18 @@ class ElectricMachine:
 
 
 def loss_scale_for_peak_efficiency(peak_power_w: float, peak_torque_nm: float, max_speed_radps: float,
-                                   shares: LossShares, peak_efficiency: float) -> float:
-    """The loss factor s that makes the best motoring efficiency over the envelope equal ``peak_efficiency``.
+                                   shares: LossShares, peak_efficiency: float, envelope_speed_radps: float) -> float:
+    """The loss factor s that makes the best motoring efficiency below ``envelope_speed_radps`` equal
+    ``peak_efficiency``.
 
     With L = s P g(w, T), efficiency is 1 / (1 + s P g / (T w)); at each speed g / (T w) is least where copper
     loss equals the speed-dependent losses, or at the torque limit if that comes first.
     """
     base = peak_power_w / peak_torque_nm
-    w = np.linspace(1e-3, max_speed_radps, 20001)
+    w = np.linspace(1e-3, min(max_speed_radps, envelope_speed_radps), 20001)
     t_max = np.minimum(1.0, base / w)
-    fixed = shares.iron * (w / base) ** 1.5 + shares.windage * (w / base) ** 3 + shares.inverter
+    top = w / max_speed_radps
+    fixed = shares.iron * top**1.5 + shares.windage * top**3 + shares.inverter
     t_best = np.minimum(np.sqrt(fixed / shares.copper), t_max)
     ratio = (shares.copper * t_best**2 + fixed) / (t_best * w / base)
     return (1.0 / peak_efficiency - 1.0) / float(ratio.min())
@@ -190,6 +192,7 @@ def load_machines(path: str | Path = "motor") -> MachineLibrary:
     shares = LossShares(*(f.number(f"loss_shares.{k}", low=0.0) for k in ("copper", "iron", "windage", "inverter")))
     if shares.copper <= 0:
         raise ComponentError(f"{f.path}: 'loss_shares.copper' must be positive")
+    envelope = f.number("p2_speed_limit_rpm", low=100.0) * RPM
     keys = sorted({name.split(".")[1] for name in f.sources() if name.startswith("machines.")}, key=float)
     if not keys:
         raise ComponentError(f"{f.path}: no [machines.*] tables")
@@ -206,7 +209,7 @@ def load_machines(path: str | Path = "motor") -> MachineLibrary:
         measured.append(ElectricMachine(
             name=str(name), peak_power_w=power_w, peak_torque_nm=torque, max_speed_radps=top, peak_efficiency=eta,
             rotor_inertia_kgm2=f.number(f"{p}.rotor_inertia_kgm2", low=0.0), shares=shares,
-            loss_scale=loss_scale_for_peak_efficiency(power_w, torque, top, shares, eta),
+            loss_scale=loss_scale_for_peak_efficiency(power_w, torque, top, shares, eta, envelope),
             reference_kw=power_w / 1000.0))
     scaled = f.array("scaled.sizes_kw")
     sizes = sorted({m.power_kw for m in measured} | set(scaled.tolist()))

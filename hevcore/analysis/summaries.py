@@ -1,0 +1,100 @@
+"""The study's summaries (Sec. VI) of the results table: one function per figure or claim."""
+
+from __future__ import annotations
+
+import numpy as np
+import pandas as pd
+
+RECOMMENDATION_MARGIN_PP = 1.5
+"""A motor is enough when its mean saving is within this many percentage points of the largest motor's."""
+
+
+def _ok(results: pd.DataFrame) -> pd.DataFrame:
+    return results[results["status"] == "ok"]
+
+
+def _hybrids(results: pd.DataFrame) -> pd.DataFrame:
+    return _ok(results)[lambda r: r["powertrain"] == "hev"]
+
+
+def saving_by_motor(results: pd.DataFrame) -> pd.DataFrame:
+    """Delta FC_h (%) per driving and motor size: mean, std, percentiles and the share of trips saving over 25 %
+    (study Figs. 7-8 and Sec. VI-C)."""
+    rows = []
+    for (driving, kw), group in _hybrids(results).groupby(["driving", "motor_kw"]):
+        saving = group["dfc_h_pct"].to_numpy()
+        p10, p25, p50, p75, p90 = np.percentile(saving, [10, 25, 50, 75, 90])
+        rows.append({"driving": driving, "motor_kw": kw, "mean": saving.mean(), "std": saving.std(ddof=1)
+                     if saving.size > 1 else 0.0, "p10": p10, "p25": p25, "p50": p50, "p75": p75, "p90": p90,
+                     "share_over_25": float(np.mean(saving > 25.0)), "n_trips": int(saving.size)})
+    return pd.DataFrame(rows)
+
+
+def saving_by_driver(results: pd.DataFrame) -> pd.DataFrame:
+    """Mean Delta FC_h (%) and fuel consumption (L/100 km) per driver, driving and motor (study Fig. 9); the
+    baseline car appears as motor 0."""
+    ok = _ok(results)
+    grouped = ok.groupby(["driver", "driving", "motor_kw"])
+    return grouped.agg(mean_dfc_h_pct=("dfc_h_pct", "mean"), mean_fc_l_per_100km=("fc_l_per_100km", "mean"),
+                       n_trips=("cycle", "nunique")).reset_index()
+
+
+def source_split(results: pd.DataFrame) -> pd.DataFrame:
+    """Mean saving by source (% of the baseline car's fuel) per driving and motor (study Fig. 11a)."""
+    grouped = _hybrids(results).groupby(["driving", "motor_kw"])
+    return grouped.agg(regen_pct=("regen_pct", "mean"), start_stop_pct=("start_stop_pct", "mean"),
+                       engine_op_pct=("engine_op_pct", "mean"), total_pct=("dfc_h_pct", "mean")).reset_index()
+
+
+def average_bsfc(results: pd.DataFrame) -> pd.DataFrame:
+    """Mean engine BSFC (g/kWh) per driving and motor, the baseline car as motor 0 (study Fig. 11b)."""
+    grouped = _ok(results).groupby(["driving", "motor_kw"])
+    return grouped.agg(avg_bsfc_g_per_kwh=("avg_bsfc_g_per_kwh", "mean")).reset_index()
+
+
+def regen_vs_deceleration(results: pd.DataFrame, motors: tuple[float, ...] = (8.0, 40.0)) -> dict[str, pd.DataFrame]:
+    """Regeneration saving against each trip's mean deceleration, with least-squares lines (study Fig. 12).
+
+    Returns ``{"points": ..., "fits": ...}``: the trips (driving, motor_kw, cycle, driver, mean_decel_mps2,
+    regen_pct) and per driving and motor the line's slope (% per m/s^2) and intercept (%).
+    """
+    hybrids = _hybrids(results)
+    points = hybrids[hybrids["motor_kw"].isin(motors)][["driving", "motor_kw", "cycle", "driver",
+                                                         "mean_decel_mps2", "regen_pct"]].reset_index(drop=True)
+    fits = []
+    for (driving, kw), group in points.groupby(["driving", "motor_kw"]):
+        if len(group) >= 2 and group["mean_decel_mps2"].nunique() > 1:
+            slope, intercept = np.polyfit(group["mean_decel_mps2"], group["regen_pct"], 1)
+        else:
+            slope = intercept = np.nan
+        fits.append({"driving": driving, "motor_kw": kw, "slope": slope, "intercept": intercept,
+                     "n_trips": len(group)})
+    return {"points": points, "fits": pd.DataFrame(fits)}
+
+
+def recommended_motor(results: pd.DataFrame) -> dict[str, float]:
+    """Per driving, the smallest motor whose mean Delta FC_h is within ``RECOMMENDATION_MARGIN_PP`` points of the
+    largest motor's (the study's reading of Fig. 9), kW."""
+    means = saving_by_motor(results)
+    choice = {}
+    for driving, group in means.groupby("driving"):
+        group = group.sort_values("motor_kw")
+        target = group["mean"].iloc[-1] - RECOMMENDATION_MARGIN_PP
+        choice[driving] = float(group[group["mean"] >= target]["motor_kw"].iloc[0])
+    return choice
+
+
+def smoothing_by_driver(results: pd.DataFrame) -> pd.DataFrame:
+    """Delta FC_s (%) per driver and powertrain (study eq. 21, Fig. 10): the driver's mean fuel consumption as
+    driven against its automated twins', over the trips both solved; driver "all" pools every trip. The baseline
+    car is motor 0."""
+    ok = _ok(results)
+    pairs = ok.pivot_table(index=["cycle", "driver", "motor_kw"], columns="driving", values="fc_l_per_100km")
+    pairs = pairs.dropna(subset=["hd", "av"]).reset_index()
+    rows = []
+    for label, group in [*pairs.groupby("driver"), ("all", pairs)]:
+        for kw, trips in group.groupby("motor_kw"):
+            human, auto = trips["hd"].mean(), trips["av"].mean()
+            rows.append({"driver": label, "motor_kw": kw, "dfc_s_pct": 100.0 * (human - auto) / human,
+                         "n_trips": len(trips)})
+    return pd.DataFrame(rows)

@@ -1,0 +1,131 @@
+"""One trip through the study: human and automated driving, the baseline car and every motor size.
+
+Each row of the result is one driving x powertrain: its fuel, the hybrid's saving against the baseline car on the
+same driving (Delta FC_h, study eq. 20), the automated car's saving against the human on the same powertrain
+(Delta FC_s, eq. 21) and the split of Delta FC_h by source (Sec. VI-C).
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Mapping, Sequence
+
+import numpy as np
+import pandas as pd
+
+from hevcore.analysis.fuel_by_source import fuel_by_source
+from hevcore.cycles.drive_cycle import DriveCycle
+from hevcore.dp.settings import ControlSettings, default_settings
+from hevcore.dp.solver import Solution, solve
+from hevcore.errors import InfeasibleError
+from hevcore.powertrain import configure
+
+STUDY_MOTORS_KW = (5.0, 8.0, 12.0, 20.0, 30.0, 40.0)
+"""The study's motor sizes (Table I)."""
+
+DRIVINGS = ("hd", "av")
+"""Human driving and its automated-vehicle twin."""
+
+COLUMNS = (
+    "cycle", "driver", "source", "driving", "powertrain", "motor_kw", "status", "fuel_g", "distance_km",
+    "duration_s", "fc_l_per_100km", "dfc_h_pct", "dfc_s_pct", "regen_pct", "start_stop_pct", "engine_op_pct",
+    "avg_bsfc_g_per_kwh", "engine_starts", "gear_shifts", "soc_initial", "soc_final", "mean_accel_mps2",
+    "mean_decel_mps2", "recovered_energy_j",
+)
+"""Columns of a sweep's rows and of the study table; ``status`` is "ok" or why the solve failed."""
+
+Progress = Callable[[float, str], None]
+
+
+def _row(cycle: DriveCycle, driving: str, driven: DriveCycle, motor_kw: float) -> dict[str, object]:
+    stats = driven.stats
+    return {
+        "cycle": cycle.id, "driver": cycle.driver or "", "source": cycle.source, "driving": driving,
+        "powertrain": "hev" if motor_kw else "icev", "motor_kw": float(motor_kw), "status": "ok",
+        "distance_km": stats.distance_km, "duration_s": stats.duration_s, "mean_accel_mps2": stats.mean_accel_mps2,
+        "mean_decel_mps2": stats.mean_decel_mps2,
+    }
+
+
+def _fill(row: dict[str, object], solution: Solution) -> None:
+    t = solution.totals
+    row.update(fuel_g=t.fuel_g, fc_l_per_100km=t.fc_l_per_100km, avg_bsfc_g_per_kwh=t.avg_bsfc_g_per_kwh,
+               engine_starts=t.engine_starts, gear_shifts=t.gear_shifts, soc_initial=t.soc_initial,
+               soc_final=t.soc_final)
+
+
+def sweep_trip(cycle: DriveCycle, motors: Sequence[float] = STUDY_MOTORS_KW, settings: ControlSettings | None = None,
+               powertrain_options: Mapping[str, float] | None = None, progress: Progress | None = None,
+               twin: DriveCycle | None = None) -> pd.DataFrame:
+    """Solve a trip and its automated twin with the baseline car and each motor; one row per driving x powertrain.
+
+    Parameters
+    ----------
+    cycle : DriveCycle
+        The human-driven trip.
+    motors : sequence of float
+        Motor sizes, kW.
+    settings : ControlSettings, optional
+        Problem settings (default: the shipped ones).
+    powertrain_options : mapping, optional
+        ``battery_kwh`` and ``accessory_w`` for ``hevcore.powertrain.configure``.
+    progress : callable, optional
+        Called with (fraction done, what is being solved) before each solve.
+    twin : DriveCycle, optional
+        The automated twin's cycle; by default ``hevcore.av.get_twin(cycle).cycle``.
+
+    Returns
+    -------
+    DataFrame with ``COLUMNS``. A solve the car cannot follow has its status set and its numbers missing.
+    """
+    from hevcore.av import get_twin
+
+    settings = settings or default_settings()
+    options = dict(powertrain_options or {})
+    if twin is None:
+        twin = get_twin(cycle).cycle
+    drivings = {"hd": cycle, "av": twin}
+    sizes = [0.0, *map(float, motors)]
+    rows: list[dict[str, object]] = []
+    solutions: dict[tuple[str, float], Solution] = {}
+    total = len(drivings) * len(sizes)
+    for d_index, (driving, driven) in enumerate(drivings.items()):
+        for m_index, kw in enumerate(sizes):
+            if progress is not None:
+                label = f"{kw:g} kW hybrid" if kw else "baseline car"
+                progress((d_index * len(sizes) + m_index) / total, f"{driving.upper()}: {label}")
+            row = _row(cycle, driving, driven, kw)
+            try:
+                solution = solve(driven.speed_mps, configure(kw or None, **options), settings)
+            except InfeasibleError as exc:
+                row["status"] = str(exc)
+            else:
+                solutions[driving, kw] = solution
+                _fill(row, solution)
+            rows.append(row)
+    for row in rows:
+        _add_savings(row, solutions, settings)
+    if progress is not None:
+        progress(1.0, "done")
+    return pd.DataFrame(rows, columns=list(COLUMNS))
+
+
+def _add_savings(row: dict[str, object], solutions: Mapping[tuple[str, float], Solution],
+                 settings: ControlSettings) -> None:
+    """Delta FC_h with its split by source, and Delta FC_s, where the solves they compare exist."""
+    driving, kw = row["driving"], row["motor_kw"]
+    own, base = solutions.get((driving, kw)), solutions.get((driving, 0.0))
+    human = solutions.get(("hd", kw))
+    for name in ("dfc_h_pct", "dfc_s_pct", "regen_pct", "start_stop_pct", "engine_op_pct", "recovered_energy_j"):
+        row[name] = np.nan
+    if own is None:
+        return
+    if base is not None:
+        if kw:
+            split = fuel_by_source(own, base, settings)
+            row.update(dfc_h_pct=split.total_pct, regen_pct=split.regen_pct, start_stop_pct=split.start_stop_pct,
+                       engine_op_pct=split.engine_op_pct, recovered_energy_j=split.recovered_energy_j)
+        else:
+            row.update(dfc_h_pct=0.0, regen_pct=0.0, start_stop_pct=0.0, engine_op_pct=0.0, recovered_energy_j=0.0)
+    if driving == "av" and human is not None:
+        row["dfc_s_pct"] = 100.0 * (human.totals.fc_l_per_100km - own.totals.fc_l_per_100km) / \
+            human.totals.fc_l_per_100km
