@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import pytest
 
-from hevcore.cycles import get_cycle
+from hevcore.cycles import get_cycle, list_cycles
 from hevcore.dp import default_settings, solve
-from hevcore.powertrain import baseline_car, hybrid
+from hevcore.powertrain import baseline_car, configure, hybrid
 
 
 @pytest.fixture(scope="session")
@@ -37,3 +37,29 @@ def icev_udds(udds, icev):
 @pytest.fixture(scope="session")
 def hev12_udds(udds):
     return solve(udds.speed_mps, hybrid(12))
+
+
+@pytest.fixture(scope="session")
+def urban_trip():
+    """One real-world urban trip: the library's first CMAP 2007 urban trip lasting 15 to 25 minutes."""
+    return next(c for c in list_cycles(source="cmap2007", urban=True) if 900 <= c.duration_s <= 1500)
+
+
+@pytest.fixture(scope="session")
+def trips(udds, hwfet, urban_trip):
+    """The trips the optimiser is checked on, by short name."""
+    return {"udds": udds, "hwfet": hwfet, "urban": urban_trip}
+
+
+@pytest.fixture(scope="session")
+def optimum(trips):
+    """``optimum(trip, motor_kw)``: the optimal solve of a trip of ``trips`` with default settings, for a hybrid of
+    that motor size or, with 0, the baseline car; each solved once per session."""
+    solved = {}
+
+    def get(trip: str, motor_kw: float):
+        if (trip, motor_kw) not in solved:
+            solved[trip, motor_kw] = solve(trips[trip].speed_mps, configure(motor_kw))
+        return solved[trip, motor_kw]
+
+    return get

@@ -41,7 +41,10 @@ class StageTables:
     fraction : ndarray (J,)
         Position of each level in its range, 0 to 1.
     lowest_motor_torque_nm, motor_torque_span_nm : ndarray (N, G, M)
-        Level j has motor torque lowest + span x fraction[j] (``motor_torque_nm``).
+        Level j has motor torque lowest + span x fraction[j] (``motor_torque_nm``) ...
+    zero_level : ndarray of int (N, G, M)
+        ... except the level nearest zero torque where the range spans zero, which is exactly zero (a motor
+        carrying no torque draws no power, eq. 13); -1 where the range does not span zero.
     engine_floor_torque_nm, required_torque_nm : ndarray (N, G, M)
         The engine's closed-throttle torque (zero when off) and the torque the shaft needs from engine and motor
         together, tau_cp plus the alternator's load (``engine_torque_nm``).
@@ -62,6 +65,7 @@ class StageTables:
     fraction: np.ndarray
     lowest_motor_torque_nm: np.ndarray
     motor_torque_span_nm: np.ndarray
+    zero_level: np.ndarray
     engine_floor_torque_nm: np.ndarray
     required_torque_nm: np.ndarray
     fuel_g: np.ndarray
@@ -76,7 +80,8 @@ class StageTables:
 
     def motor_torque_nm(self, k, g, m, j):
         """Motor torque of level j, N m (indices broadcast)."""
-        return self.lowest_motor_torque_nm[k, g, m] + self.motor_torque_span_nm[k, g, m] * self.fraction[j]
+        torque = self.lowest_motor_torque_nm[k, g, m] + self.motor_torque_span_nm[k, g, m] * self.fraction[j]
+        return np.where(np.asarray(j) == self.zero_level[k, g, m], 0.0, torque)
 
     def engine_torque_nm(self, k, g, m, j):
         """Engine torque of level j, tau_e = max(tau_e^min, tau_cp - tau_m) (eq. 10), N m; zero when off."""
@@ -133,18 +138,22 @@ def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_l
     else:
         copper, speed_loss, accessory_w = 0.0, np.zeros_like(speed), 0.0
     lowest = np.where(feasible, lo, 0.0)
+    spans_zero = (lowest < 0.0) & (lowest + span > 0.0)
+    zero_level = np.where(spans_zero, np.rint(-lowest / np.where(spans_zero, span, 1.0) * (n_levels - 1)),
+                          -1).astype(np.int64)
     fuel, power = _fill_controls(
-        lowest, span, levels, mode_on, e_min, required, speed, fraction, hybrid, copper, speed_loss, accessory_w,
+        lowest, span, zero_level, levels, mode_on, e_min, required, speed, fraction, hybrid, copper, speed_loss,
+        accessory_w,
         engine.fuel_speed_radps, engine.fuel_torque_nm, engine.fuel_rate_table_gps, engine.min_fuel_rate_gps, STEP_S)
     return StageTables(mode_on=mode_on, levels=levels, fraction=fraction, lowest_motor_torque_nm=lowest,
-                       motor_torque_span_nm=span, engine_floor_torque_nm=e_min, required_torque_nm=required,
+                       motor_torque_span_nm=span, zero_level=zero_level, engine_floor_torque_nm=e_min, required_torque_nm=required,
                        fuel_g=fuel, battery_power_w=power, shaft_speed_radps=speed, crank_torque_nm=crank,
                        accessory_torque_nm=accessory)
 
 
 @njit(cache=True, nogil=True)
-def _fill_controls(lo, span, levels, mode_on, e_min, required, speed, fraction, hybrid, copper, speed_loss,
-                   accessory_w, fuel_speed, fuel_torque, fuel_table, fuel_floor, dt):
+def _fill_controls(lo, span, zero_level, levels, mode_on, e_min, required, speed, fraction, hybrid, copper,
+                   speed_loss, accessory_w, fuel_speed, fuel_torque, fuel_table, fuel_floor, dt):
     """Fuel over the step (eq. 10, 12) and battery power (eq. 13, 17a) of every distinct level (zero beyond);
     one pass, the fuel map's speed cell found once per step, gear and engine state."""
     n_steps, n_gears, n_modes = lo.shape
@@ -160,7 +169,7 @@ def _fill_controls(lo, span, levels, mode_on, e_min, required, speed, fraction, 
                 i, wx = segment(fuel_speed, w)
                 c = fuel_torque.size - 2
                 for j in range(levels[k, g, m]):
-                    tm = lo[k, g, m] + span[k, g, m] * fraction[j]
+                    tm = 0.0 if j == zero_level[k, g, m] else lo[k, g, m] + span[k, g, m] * fraction[j]
                     if mode_on[m]:
                         te = max(e_min[k, g, m], required[k, g, m] - tm)
                         # Engine torque falls as the level rises: walk down the torque axis, not search it.
