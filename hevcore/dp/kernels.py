@@ -6,7 +6,7 @@ start. The SoC moves by the battery model (eq. 17-19) and the cost-to-go is inte
 
 The backward pass splits each step in two. First, for every landing gear and engine state, the best torque level
 per SoC point, W(i, g, m), once without and, landing with the engine on, once with the start energy; then the
-cheap minimum over shifts and starts from every previous gear and engine state. Three devices make the first part
+cheap minimum over shifts and starts from every previous gear and engine state. Four devices make the first part
 fast while keeping it the same problem:
 
 * Cost-to-go rows carry infeasible cells at each end, so interpolation needs no bounds tests, and the hot loops
@@ -17,6 +17,8 @@ fast while keeping it the same problem:
   reads the cost-to-go row contiguously.
 * Where a cost-to-go row never rises with SoC, a torque level that another level dominates (no more fuel, no
   more battery power) is relaxed only near the top of the window, where its dominator would overshoot it.
+* There too, W with a start is at least W without one, so it is computed only at the SoC points where starting
+  the engine could beat staying off.
 
 Both passes run single-threaded and release the GIL, so the dashboard may call them from several threads at once.
 """
@@ -115,26 +117,6 @@ def _one_cell(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
 
 
 @njit(**_FAST)
-def _one_cell_pair(w, ws, w0, v, v0, f, s, c0, c1, c2, e0, e1, e2, a, t0, t1):
-    """``_one_cell`` into ``w`` with displacement c0 + u (c1 + u c2) and into ``ws`` with e0 + u (e1 + u e2),
-    both landing in cell t - s: one pass over the cost-to-go for the landing without and with a start."""
-    if t1 <= t0:
-        return
-    out = uintp(w0 + t0)
-    src = uintp(v0 + t0 - s)
-    u0, f32 = float32(t0 - a), float32(f)
-    fr, b1, b2 = float32(s - c0), float32(c1), float32(c2)
-    gr, g1, g2 = float32(s - e0), float32(e1), float32(e2)
-    for n in range(t1 - t0):
-        i = uintp(n)
-        u = u0 + float32(n)
-        lo = v[src + i]
-        rise = v[src + i + uintp(1)] - lo
-        w[out + i] = min(w[out + i], f32 + lo + (fr - u * (b1 + u * b2)) * rise)
-        ws[out + i] = min(ws[out + i], f32 + lo + (gr - u * (g1 + u * g2)) * rise)
-
-
-@njit(**_FAST)
 def _three_cells(w, w0, v, v0, f, s, c0, c1, c2, a, t0, t1):
     """As ``_one_cell``, for a stretch whose landing cell moves by one either way within it."""
     if t1 <= t0:
@@ -176,9 +158,10 @@ def _displacement(p, u, r, scale):
 
 
 @njit(**_FAST)
-def _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r, scale, p_max, p_min):
-    """The exact relaxation of one level at every grid point that can take power p (used near current limits)."""
-    for t in range(n_soc):
+def _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r, scale, p_max, p_min, t_first, t_stop):
+    """The exact relaxation of one level at the grid points in [t_first, t_stop) that can take power p (used near
+    current limits)."""
+    for t in range(t_first, t_stop):
         if p <= p_max[t] and p >= p_min[t]:
             x = t - _displacement(p, uoc[t], r[t], scale)
             if -1.0 <= x < n_soc:
@@ -205,98 +188,55 @@ def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_c
 
 
 @njit(**_FAST)
-def relax(w, ws, w0, fuel, power, k, g, m, n_lev, start_power, v, v0, n_soc, seg, uoc, r_dis, r_chg, scale,
-          p_max, p_min, p_max_all, p_min_all, disp, disp_start, seg_inverse, dominator, dominator_start, v_falls,
-          with_start):
-    """Relax one landing row: W(t) = min(W(t), min_j fuel[k, g, m, j] + V(SoC_t after power[k, g, m, j])) into
-    ``w`` and, if ``with_start``, the same with the start power added into ``ws``.
+def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uoc, r_dis, r_chg, scale,
+          p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator, v_falls, t_first, t_stop):
+    """Relax one landing row at grid points [t_first, t_stop):
+    W(t) = min(W(t), min_j fuel[k, g, m, j] + V(SoC_t after drawing power[k, g, m, j] + extra_power)).
 
-    ``w0`` and ``v0`` locate grid point 0 of the row in the flat arrays ``w``, ``ws`` and ``v`` (all padded with
-    ``PAD`` infeasible cells each side). ``scale`` converts a current into SoC grid cells over one step. Within
-    each segment of ``seg`` the displacement is the quadratic through its exact values at the segment's ends and
-    middle. Where both landings of a level fall in the same cells they share one pass over V.
+    ``w0`` and ``v0`` locate grid point 0 of the row in the flat arrays ``w`` and ``v`` (both padded with ``PAD``
+    infeasible cells each side). ``scale`` converts a current into SoC grid cells over one step. Within each
+    segment of ``seg`` the displacement is the quadratic through its exact values at the segment's ends and middle.
 
     Where the cost-to-go row never rises with SoC (``v_falls``), a level j that another level j' dominates (no more
     fuel and no more battery power, so it lands at least as high) cannot win wherever j' lands on the grid; it is
-    then relaxed only in the band at the top of the window where j' would overshoot it. This changes no value.
-    ``seg_inverse`` holds ``segment_inverses(seg)``; ``disp``, ``disp_start`` (3 x segments, J) and the
-    ``dominator`` arrays (J) are scratch.
+    then relaxed only in the band at the top of the window where j' would overshoot it, and not at all if j'
+    discharges (it then never overshoots). This changes no value. ``seg_inverse`` holds
+    ``segment_inverses(seg)``; ``disp`` (3 x segments, J) and ``dominator`` (J) are scratch.
     """
-    _displacements(disp, power, k, g, m, n_lev, 0.0, seg, uoc, r_dis, r_chg, scale)
-    _dominators(dominator, fuel, power, k, g, m, n_lev, 0.0, p_max_all, p_min_all, v_falls)
-    if with_start:
-        _displacements(disp_start, power, k, g, m, n_lev, start_power, seg, uoc, r_dis, r_chg, scale)
-        _dominators(dominator_start, fuel, power, k, g, m, n_lev, start_power, p_max_all, p_min_all, v_falls)
-    variants = 2 if with_start else 1
+    _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale)
+    _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls)
     n_seg = seg.shape[0]
     for j in range(n_lev):
+        p = power[k, g, m, j] + extra_power
         f = fuel[k, g, m, j]
-        # First grid point each landing of the level must be relaxed from (n_soc + 1 for none): a level near the
-        # current limits is relaxed exactly, point by point (rare); a dominated level only where its dominator
-        # would overshoot the top of the window (two cells of margin cover the slow change of the displacement
-        # across the band and the padded top cell), and not at all if the dominator discharges.
-        band_run = band_start = n_soc + 1
-        for variant in range(variants):
-            extra = start_power if variant else 0.0
-            dom = dominator_start[j] if variant else dominator[j]
-            p = power[k, g, m, j] + extra
-            if (p > p_max_all) | (p < p_min_all):
-                _point_by_point(ws if variant else w, w0, v, v0, f, p, n_soc, uoc, r_dis if p >= 0.0 else r_chg,
-                                scale, p_max, p_min)
-                band = n_soc + 1
-            elif dom < 0:
-                band = 0
-            elif power[k, g, m, dom] + extra >= 0.0:
-                band = n_soc + 1
-            else:
-                top = disp_start[3 * n_seg - 1, dom] if variant else disp[3 * n_seg - 1, dom]
-                band = max(0, int(np.floor(n_soc - 1 + top)) - 2)
-            if variant:
-                band_start = band
-            else:
-                band_run = band
+        if (p > p_max_all) | (p < p_min_all):
+            # Near the current limits some grid points cannot take p at all; rare, so done exactly.
+            _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r_dis if p >= 0.0 else r_chg, scale, p_max, p_min,
+                            t_first, t_stop)
+            continue
+        first = t_first
+        if dominator[j] >= 0:
+            if power[k, g, m, dominator[j]] + extra_power >= 0.0:
+                continue
+            # The dominator overshoots the top where t - d(t) > n_soc - 1; two cells of margin cover the slow
+            # change of d across the band and the padded top cell.
+            first = max(first, int(np.floor(n_soc - 1 + disp[3 * n_seg - 1, dominator[j]])) - 2)
         for q in range(n_seg):
             a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
-            if b < band_run and b < band_start:
+            if b < first or a >= t_stop:
                 continue
-            inv_end, inv_mid, inv_rest = seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2]
-            d0, c1, c2, case, s, t0, t1 = _fit_segment(inv_end, inv_mid, inv_rest, a, mid, b, disp[3 * q, j],
-                                                       disp[3 * q + 1, j], disp[3 * q + 2, j], n_soc)
-            e0, e1, e2, case_s, s_s, u0, u1 = d0, c1, c2, case, s, t0, t1
-            if b >= band_start:
-                e0, e1, e2, case_s, s_s, u0, u1 = _fit_segment(inv_end, inv_mid, inv_rest, a, mid, b,
-                                                               disp_start[3 * q, j], disp_start[3 * q + 1, j],
-                                                               disp_start[3 * q + 2, j], n_soc)
-                if case == 0 and case_s == 0 and s == s_s and band_run == 0 and band_start == 0:
-                    # Both landings in the same cells: one pass, then whatever either range has beyond the other
-                    # (usually nothing; calls are skipped when empty, since passing arrays costs).
-                    lo_t, hi_t = max(t0, u0), min(t1, u1)
-                    if hi_t > lo_t:
-                        _one_cell_pair(w, ws, w0, v, v0, f, s, d0, c1, c2, e0, e1, e2, a, lo_t, hi_t)
-                    if t0 < lo_t or t1 > hi_t:
-                        _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, t0, max(t0, lo_t))
-                        _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, max(min(t1, hi_t), t0), t1)
-                    if u0 < lo_t or u1 > hi_t:
-                        _one_cell(ws, w0, v, v0, f, s, e0, e1, e2, a, u0, max(u0, lo_t))
-                        _one_cell(ws, w0, v, v0, f, s, e0, e1, e2, a, max(min(u1, hi_t), u0), u1)
-                    continue
-            for variant in range(variants):
-                band = band_start if variant else band_run
-                if b < band:
-                    continue
-                out = ws if variant else w
-                if variant:
-                    x0, x1, x2, kind, shift, lo_t, hi_t = e0, e1, e2, case_s, s_s, u0, u1
+            d0, c1, c2, case, s, t0, t1 = _fit_segment(seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2], a,
+                                                       mid, b, disp[3 * q, j], disp[3 * q + 1, j],
+                                                       disp[3 * q + 2, j], n_soc)
+            t0, t1 = max(t0, first), min(t1, t_stop)
+            if case == 2:
+                _any_cell(w, w0, v, v0, f, d0, c1, c2, a, max(a, first), min(b + 1, t_stop), n_soc)
+            elif t1 > t0:
+                # Empty ranges are skipped here rather than in the callee: passing arrays costs.
+                if case == 0:
+                    _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
                 else:
-                    x0, x1, x2, kind, shift, lo_t, hi_t = d0, c1, c2, case, s, t0, t1
-                if kind < 2 and hi_t <= max(lo_t, band):
-                    continue
-                if kind == 0:
-                    _one_cell(out, w0, v, v0, f, shift, x0, x1, x2, a, max(lo_t, band), hi_t)
-                elif kind == 1:
-                    _three_cells(out, w0, v, v0, f, shift, x0, x1, x2, a, max(lo_t, band), hi_t)
-                else:
-                    _any_cell(out, w0, v, v0, f, x0, x1, x2, a, max(a, band), b + 1, n_soc)
+                    _three_cells(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
 
 
 @njit(**_FAST)
@@ -426,10 +366,10 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
     w_run = np.full(layer, INFEASIBLE, np.float32)
     w_start = np.full(layer, INFEASIBLE, np.float32)
     disp = np.empty((3 * seg.shape[0], n_levels_max))
-    disp_start = np.empty_like(disp)
     seg_inverse = segment_inverses(seg)
     dominator = np.empty(n_levels_max, np.int64)
-    dominator_start = np.empty_like(dominator)
+    falls = np.zeros((n_gears, n_modes), np.bool_)
+    best_off = np.empty((n_gears, n_soc), np.float32)
     for k in range(n_steps - 1, -1, -1):
         next_layer = (k + 1) * layer
         for g in range(n_gears):
@@ -442,11 +382,14 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
                     for j in range(n_lev):
                         w_run[row] = min(w_run[row], fuel[k, g, m, j] + value[next_layer + row])
                     continue
-                falls = n_lev > 1 and _never_rises(value, next_layer + row, n_soc)
-                # Landing with the engine on after it was off: the start energy is drawn in this step (eq. 17a).
-                relax(w_run, w_start, row, fuel, power, k, g, m, n_lev, start_power, value, next_layer + row, n_soc,
-                      seg, uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, disp_start,
-                      seg_inverse, dominator, dominator_start, falls, mode_on[m] and has_off)
+                falls[g, m] = n_lev > 1 and _never_rises(value, next_layer + row, n_soc)
+                relax(w_run, row, fuel, power, k, g, m, n_lev, 0.0, value, next_layer + row, n_soc, seg, uoc,
+                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator,
+                      falls[g, m], 0, n_soc)
+        if has_off:
+            _start_landings(w_run, w_start, value, next_layer, fuel, power, levels, k, mode_on, falls, n_soc, width,
+                            alpha, beta, start_power, seg, uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all,
+                            p_min_all, disp, seg_inverse, dominator, best_off)
         here = k * layer
         for prev in range(n_gears * n_modes):
             out = here + prev * width
@@ -455,6 +398,51 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
             _combine(value, uintp(out + PAD), w_run, w_start, prev // n_modes, prev % n_modes, n_gears, n_modes,
                      mode_on, n_soc, width, alpha, beta)
     return value.reshape((n_steps + 1, n_gears, n_modes, width))
+
+
+@njit(**_FAST)
+def _start_landings(w_run, w_start, value, next_layer, fuel, power, levels, k, mode_on, falls, n_soc, width, alpha,
+                    beta, start_power, seg, uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp,
+                    seg_inverse, dominator, best_off):
+    """W for landing with the engine on after it was off, the start energy drawn in the step (eq. 17a).
+
+    Drawing more energy lands lower, so where the landing row's cost-to-go never rises with SoC, W with a start is
+    at least W without one. A previous state with the engine off then prefers staying off wherever that is
+    cheaper than W without a start plus the start and shift penalties; only the grid points where starting could
+    win are relaxed (all of them where the cost-to-go rises somewhere). ``best_off`` (G, n_soc) is scratch.
+    """
+    n_gears, n_modes = falls.shape
+    n = uintp(n_soc)
+    for gp in range(n_gears):
+        for i in range(n):
+            best_off[gp, i] = INFEASIBLE
+        for g in range(max(gp - 1, 0), min(gp + 2, n_gears)):
+            pen = float32(alpha * abs(g - gp))
+            for m in range(n_modes):
+                if not mode_on[m]:
+                    base = uintp((g * n_modes + m) * width + PAD)
+                    for i in range(n):
+                        best_off[gp, i] = min(best_off[gp, i], w_run[base + i] + pen)
+    for g in range(n_gears):
+        for m in range(n_modes):
+            n_lev = levels[k, g, m]
+            if not mode_on[m] or n_lev == 0:
+                continue
+            row = (g * n_modes + m) * width + PAD
+            first, stop = 0, n_soc
+            if falls[g, m]:
+                first, stop = n_soc, 0
+                base = uintp(row)
+                for gp in range(max(g - 1, 0), min(g + 2, n_gears)):
+                    pen = float32(beta + alpha * abs(g - gp))
+                    for i in range(n_soc):
+                        wins = w_run[base + uintp(i)] + pen < best_off[gp, i]
+                        first = min(first, i if wins else n_soc)
+                        stop = max(stop, i + 1 if wins else 0)
+            if stop > first:
+                relax(w_start, row, fuel, power, k, g, m, n_lev, start_power, value, next_layer + row, n_soc, seg,
+                      uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator,
+                      falls[g, m], first, stop)
 
 
 @njit(**_FAST)
