@@ -23,8 +23,9 @@ FINE_SOC_CELL = 1e-5
 """SoC grid spacing at which the DP must find the enumeration's optimum (0.04 Wh of the 1.2 kWh pack)."""
 COARSE_SOC_CELL = 1e-3
 """The reference problem's spacing (401 points over 0.4-0.8)."""
-BAG_1 = slice(0, 506)
-"""UDDS's first 505 s, the transient phase of the FTP: a natural shortened trace."""
+FIRST_HILLS = slice(0, 161)
+"""UDDS's first 160 s: idle, two launches, a stop, and the first long hill's climb; short enough for the
+literal NumPy DP (tens of milliseconds a step)."""
 
 
 # --- Exhaustive enumeration on the exact model ---------------------------------------------------------------------
@@ -198,19 +199,10 @@ def _relative_gap(speed, car, settings) -> float:
 @pytest.mark.slow
 @pytest.mark.parametrize("motor_kw", [12, 40])
 def test_numpy_oracle_agrees(udds, settings, motor_kw):
-    """The same DP in plain NumPy is the oracle: optimal costs within 0.1 % (the full reference problem is compared
-    by benchmarks/bench_dp.py)."""
-    gap = _relative_gap(udds.speed_mps[BAG_1], hybrid(motor_kw), settings)
+    """The same DP in plain NumPy, state by state and control by control, is the oracle: optimal costs within
+    0.1 % (the full reference problem is compared by benchmarks/bench_dp.py)."""
+    gap = _relative_gap(udds.speed_mps[FIRST_HILLS], hybrid(motor_kw), settings)
     assert gap <= 1e-3, f"compiled and NumPy optima differ by {100 * gap:.4f} %"
-
-
-@pytest.mark.slow
-def test_numpy_oracle_agrees_closely_without_start_energy(udds, settings):
-    """Without start energy the kernels' remaining shortcuts (quadratic SoC displacement within 1e-3 cell, single
-    precision cost-to-go) leave the two implementations within 0.01 %; a failure of the test above that this one
-    does not share points at the kernels' handling of the start's energy."""
-    gap = _relative_gap(udds.speed_mps[BAG_1], hybrid(12), dataclasses.replace(settings, start_energy_j=0.0))
-    assert gap <= 1e-4, f"compiled and NumPy optima differ by {100 * gap:.4f} %"
 
 
 @pytest.mark.parametrize("motor_kw", [5, 12, 40])

@@ -189,7 +189,7 @@ def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_c
 
 @njit(**_FAST)
 def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uoc, r_dis, r_chg, scale,
-          p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator, v_falls, t_first, t_stop):
+          p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, fit, dominator, v_falls, t_first, t_stop):
     """Relax one landing row at grid points [t_first, t_stop):
     W(t) = min(W(t), min_j fuel[k, g, m, j] + V(SoC_t after drawing power[k, g, m, j] + extra_power)).
 
@@ -201,10 +201,12 @@ def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uo
     fuel and no more battery power, so it lands at least as high) cannot win wherever j' lands on the grid; it is
     then relaxed only in the band at the top of the window where j' would overshoot it, and not at all if j'
     discharges (it then never overshoots). This changes no value. ``seg_inverse`` holds
-    ``segment_inverses(seg)``; ``disp`` (3 x segments, J) and ``dominator`` (J) are scratch.
+    ``segment_inverses(seg)``; ``disp`` (3 x segments, J), ``fit`` (segments, 6, J) and ``dominator`` (J) are
+    scratch.
     """
     _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale)
     _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls)
+    _fits(fit, disp, seg, seg_inverse, n_lev, n_soc)
     n_seg = seg.shape[0]
     for j in range(n_lev):
         p = power[k, g, m, j] + extra_power
@@ -222,18 +224,17 @@ def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uo
             # change of d across the band and the padded top cell.
             first = max(first, int(np.floor(n_soc - 1 + disp[3 * n_seg - 1, dominator[j]])) - 2)
         for q in range(n_seg):
-            a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
+            a, b = seg[q, 0], seg[q, 2]
             if b < first or a >= t_stop:
                 continue
-            d0, c1, c2, case, s, t0, t1 = _fit_segment(seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2], a,
-                                                       mid, b, disp[3 * q, j], disp[3 * q + 1, j],
-                                                       disp[3 * q + 2, j], n_soc)
-            t0, t1 = max(t0, first), min(t1, t_stop)
-            if case == 2:
+            d0, c1, c2, case = disp[3 * q, j], fit[q, 0, j], fit[q, 1, j], fit[q, 2, j]
+            s = int(fit[q, 3, j])
+            t0, t1 = max(int(fit[q, 4, j]), first), min(int(fit[q, 5, j]), t_stop)
+            if case == 2.0:
                 _any_cell(w, w0, v, v0, f, d0, c1, c2, a, max(a, first), min(b + 1, t_stop), n_soc)
             elif t1 > t0:
                 # Empty ranges are skipped here rather than in the callee: passing arrays costs.
-                if case == 0:
+                if case == 0.0:
                     _one_cell(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
                 else:
                     _three_cells(w, w0, v, v0, f, s, d0, c1, c2, a, t0, t1)
@@ -294,27 +295,37 @@ def segment_inverses(seg):
 
 
 @njit(**_FAST)
-def _fit_segment(inv_end, inv_mid, inv_rest, a, mid, b, d0, dm, de, n_soc):
-    """The quadratic displacement d0 + c1 u + c2 u^2 (u = t - a) through its values at the segment's start,
-    middle and end; the landing offset s at the start; whether every point lands in cell t - s (case 0), within
-    one cell of it (1) or further (2); and the points [t0, t1) whose interpolation stays within the padding."""
-    c1 = c2 = 0.0
-    if mid > a:
-        slope_end, slope_mid = (de - d0) * inv_end, (dm - d0) * inv_mid
-        c2 = (slope_end - slope_mid) * inv_rest
-        c1 = slope_mid - c2 * (mid - a)
-    elif b > a:
-        c1 = (de - d0) * inv_end
-    # Range of the displacement over the segment: at its ends and, if inside, at the vertex of the quadratic.
-    d_hi, d_lo = max(d0, de), min(d0, de)
-    if c1 * (c1 + 2.0 * c2 * (b - a)) < 0.0:
-        d_v = d0 - c1 * c1 / (4.0 * c2)
-        d_hi, d_lo = max(d_hi, d_v), min(d_lo, d_v)
-    s = a - int(np.floor(a - d0))
-    frac_lo, frac_hi = s - d_hi, s - d_lo
-    case = 0 if (frac_lo >= 0.0 and frac_hi < 1.0) else (1 if (frac_lo >= -1.0 and frac_hi < 2.0) else 2)
-    # Interpolating in cell t - s may read the padding: t - s runs over [-1, n_soc - 1].
-    return d0, c1, c2, case, s, max(a, s - 1), min(b + 1, n_soc + s)
+def _fits(fit, disp, seg, seg_inverse, n_lev, n_soc):
+    """Per segment q and level j, fit[q, :, j] = (c1, c2, case, s, t0, t1): the quadratic displacement
+    d0 + c1 u + c2 u^2 (u = t - a, d0 = disp[3 q, j]) through its values at the segment's start, middle and end;
+    the landing offset s at the start; whether every point lands in cell t - s (case 0), within one cell of it
+    (1) or further (2); and the points [t0, t1) whose interpolation stays within the padding. One branch-free loop
+    over levels per segment, which vectorises."""
+    for q in range(seg.shape[0]):
+        a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
+        inv_end, inv_mid, inv_rest = seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2]
+        length = float(b - a)
+        quadratic = mid > a
+        for j in range(n_lev):
+            d0, dm, de = disp[3 * q, j], disp[3 * q + 1, j], disp[3 * q + 2, j]
+            slope_end, slope_mid = (de - d0) * inv_end, (dm - d0) * inv_mid
+            c2 = (slope_end - slope_mid) * inv_rest if quadratic else 0.0
+            c1 = slope_mid - c2 * (mid - a) if quadratic else slope_end
+            # Range of the displacement over the segment: its ends and, if inside, the vertex of the quadratic.
+            inside = c1 * (c1 + 2.0 * c2 * length) < 0.0
+            d_v = d0 - c1 * c1 / (4.0 * (c2 if c2 != 0.0 else 1.0))
+            d_hi = max(max(d0, de), d_v if inside else d0)
+            d_lo = min(min(d0, de), d_v if inside else d0)
+            shift = a - np.floor(a - d0)
+            frac_lo, frac_hi = shift - d_hi, shift - d_lo
+            one = (frac_lo >= 0.0) & (frac_hi < 1.0)
+            three = (frac_lo >= -1.0) & (frac_hi < 2.0)
+            fit[q, 0, j], fit[q, 1, j] = c1, c2
+            fit[q, 2, j] = 0.0 if one else (1.0 if three else 2.0)
+            # Interpolating in cell t - s may read the padding: t - s runs over [-1, n_soc - 1].
+            fit[q, 3, j] = shift
+            fit[q, 4, j] = max(float(a), shift - 1.0)
+            fit[q, 5, j] = min(float(b + 1), n_soc + shift)
 
 
 @njit(cache=True, nogil=True, fastmath=True, error_model="numpy")
@@ -367,6 +378,7 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
     w_start = np.full(layer, INFEASIBLE, np.float32)
     disp = np.empty((3 * seg.shape[0], n_levels_max))
     seg_inverse = segment_inverses(seg)
+    fit = np.empty((seg.shape[0], 6, n_levels_max))
     dominator = np.empty(n_levels_max, np.int64)
     falls = np.zeros((n_gears, n_modes), np.bool_)
     best_off = np.empty((n_gears, n_soc), np.float32)
@@ -384,12 +396,12 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
                     continue
                 falls[g, m] = n_lev > 1 and _never_rises(value, next_layer + row, n_soc)
                 relax(w_run, row, fuel, power, k, g, m, n_lev, 0.0, value, next_layer + row, n_soc, seg, uoc,
-                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator,
+                      r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, fit, dominator,
                       falls[g, m], 0, n_soc)
         if has_off:
             _start_landings(w_run, w_start, value, next_layer, fuel, power, levels, k, mode_on, falls, n_soc, width,
                             alpha, beta, start_power, seg, uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all,
-                            p_min_all, disp, seg_inverse, dominator, best_off)
+                            p_min_all, disp, seg_inverse, fit, dominator, best_off)
         here = k * layer
         for prev in range(n_gears * n_modes):
             out = here + prev * width
@@ -403,7 +415,7 @@ def backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, soc_tar
 @njit(**_FAST)
 def _start_landings(w_run, w_start, value, next_layer, fuel, power, levels, k, mode_on, falls, n_soc, width, alpha,
                     beta, start_power, seg, uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp,
-                    seg_inverse, dominator, best_off):
+                    seg_inverse, fit, dominator, best_off):
     """W for landing with the engine on after it was off, the start energy drawn in the step (eq. 17a).
 
     Drawing more energy lands lower, so where the landing row's cost-to-go never rises with SoC, W with a start is
@@ -441,7 +453,7 @@ def _start_landings(w_run, w_start, value, next_layer, fuel, power, levels, k, m
                         stop = max(stop, i + 1 if wins else 0)
             if stop > first:
                 relax(w_start, row, fuel, power, k, g, m, n_lev, start_power, value, next_layer + row, n_soc, seg,
-                      uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, dominator,
+                      uoc, r_dis, r_chg, scale, p_max, p_min, p_max_all, p_min_all, disp, seg_inverse, fit, dominator,
                       falls[g, m], first, stop)
 
 
@@ -462,18 +474,33 @@ def _combine(value, out, w_run, w_start, gp, mp, n_gears, n_modes, mode_on, n_so
                 value[out + i] = min(value[out + i], src[base + i] + pen)
 
 
-@njit(cache=True, nogil=True)
-def interp_value(v_pad, soc, soc_lo, soc_step):
-    """Cost-to-go at a continuous SoC from a padded row (infeasible outside the grid)."""
-    n_soc = v_pad.size - 2 * PAD
-    if n_soc == 1:
-        return v_pad[PAD]
-    x = (soc - soc_lo) / soc_step
-    if x < -1.0 or x >= n_soc:
-        return INFEASIBLE
-    lo = int(np.floor(x))
-    i = lo + PAD
-    return v_pad[i] + (x - lo) * (v_pad[i + 1] - v_pad[i])
+@njit(**_FAST)
+def _candidates(cost, landing, fuel, power, k, g, m, n_lev, extra, pen, value, soc, u, rd, rc, soc_lo, soc_step,
+                n_soc, i_dis_max, i_chg_max, soc_per_amp):
+    """Total cost (stage + interpolated cost-to-go) and landing SoC of every level of one gear and engine state at
+    a continuous SoC, the battery model exact (eq. 17-19); infeasible levels cost ``INFEASIBLE``. One loop without
+    branches, which vectorises."""
+    base = uintp(((k + 1) * value.shape[1] + g) * value.shape[2] + m) * uintp(value.shape[3])
+    flat = value.reshape(-1)
+    for j in range(n_lev):
+        new_soc = soc
+        ok = True
+        if n_soc > 1:
+            p = power[k, g, m, j] + extra
+            r = rd if p >= 0.0 else rc
+            disc = u * u - 4.0 * p * r
+            current = 2.0 * p / (u + np.sqrt(max(disc, 0.0)))
+            new_soc = soc - current * soc_per_amp
+            x = (new_soc - soc_lo) / soc_step
+            ok = (disc >= 0.0) & (current <= i_dis_max) & (current >= -i_chg_max) & (x >= -1.0) & (x < n_soc)
+            x = min(max(x, -1.0), n_soc - 1.0)
+            lo = int(np.floor(x))
+            i = base + uintp(lo + PAD)
+            future = flat[i] + (x - lo) * (flat[i + uintp(1)] - flat[i])
+        else:
+            future = flat[base + uintp(PAD)]
+        cost[j] = fuel[k, g, m, j] + pen + future if ok else INFEASIBLE
+        landing[j] = new_soc
 
 
 @njit(cache=True, nogil=True)
@@ -493,6 +520,8 @@ def forward_pass(value, fuel, power, levels, mode_on, soc_lo, soc_step, soc0, ge
     soc = np.full(n_steps + 1, soc0)
     g_prev, m_prev = gear0, mode0
     candidates = np.empty(3, np.int64)
+    cost = np.empty(fuel.shape[3])
+    landing = np.empty(fuel.shape[3])
     objective = 0.0
     for k in range(n_steps):
         best = INFEASIBLE
@@ -510,22 +539,15 @@ def forward_pass(value, fuel, power, levels, mode_on, soc_lo, soc_step, soc0, ge
                 start = mode_on[m] and not mode_on[m_prev]
                 pen = alpha * abs(g - g_prev) + (beta if start else 0.0)
                 extra = start_power if start else 0.0
-                for j in range(levels[k, g, m]):
-                    new_soc = soc[k]
-                    if n_soc > 1:
-                        p = power[k, g, m, j] + extra
-                        r = rd if p >= 0.0 else rc
-                        disc = u * u - 4.0 * p * r
-                        if disc < 0.0:
-                            continue
-                        current = 2.0 * p / (u + np.sqrt(disc))
-                        if current > i_dis_max or current < -i_chg_max:
-                            continue
-                        new_soc = soc[k] - current * dt / capacity_as
-                    stage = fuel[k, g, m, j] + pen
-                    c = stage + interp_value(value[k + 1, g, m], new_soc, soc_lo, soc_step)
-                    if c < best:
-                        best, best_g, best_m, best_j, best_soc, best_stage = c, g, m, j, new_soc, stage
+                n_lev = levels[k, g, m]
+                if n_lev == 0:
+                    continue
+                _candidates(cost, landing, fuel, power, k, g, m, n_lev, extra, pen, value, soc[k], u, rd, rc,
+                            soc_lo, soc_step, n_soc, i_dis_max, i_chg_max, dt / capacity_as)
+                for j in range(n_lev):
+                    if cost[j] < best:
+                        best, best_g, best_m, best_j = cost[j], g, m, j
+                        best_soc, best_stage = landing[j], fuel[k, g, m, j] + pen
         if best >= FEASIBLE_LIMIT:
             return gears, modes, lev, soc, objective, k
         gears[k], modes[k], lev[k], soc[k + 1] = best_g, best_m, best_j, best_soc

@@ -1,9 +1,10 @@
 """The same dynamic programme in plain vectorised NumPy: the correctness oracle and speed baseline of the kernels.
 
 It solves exactly the problem of ``hevcore.dp.kernels`` (same stage tables, grids, penalties, terminal constraint and
-interpolation of the cost-to-go), but evaluates the battery model at every SoC grid point and draws the start
-energy inside the step, as the study states it, with no shortcut. One step is a handful of array operations over
-(start, gear, engine state, torque level, SoC).
+interpolation of the cost-to-go) the literal way: for every previous state (gear, engine state) it evaluates every
+control (next gear, next engine state, torque level) at every SoC grid point, with the battery model exact at each
+point and the start energy drawn in the step, as eq. 15-19 state it. It shares none of the kernels' shortcuts (the
+split into landing costs, the quadratic displacement, the dominance pruning), which is what makes it an oracle.
 """
 
 from __future__ import annotations
@@ -24,42 +25,36 @@ def numpy_backward_pass(fuel, power, levels, mode_on, soc_lo, soc_step, n_soc, s
     r_chg = np.interp(soc, bat_soc, bat_r_chg)
     value = np.full((n_steps + 1, n_gears, n_modes, n_soc + 2 * PAD), INFEASIBLE)
     value[n_steps, :, :, PAD + soc_target_index:PAD + n_soc] = 0.0
-    has_off = not np.all(mode_on)
-    extra = np.array([0.0, start_power]) if has_off else np.array([0.0])
-    level_ok = np.arange(n_levels)[None, None, :] < levels[..., None]
     grid = np.arange(n_soc, dtype=float)
-    # Which landing (gear, engine state) each previous state may reach, and at what penalty.
-    gear_step = np.abs(np.arange(n_gears)[:, None] - np.arange(n_gears)[None, :])
-    starts = mode_on[None, :] & ~mode_on[:, None]
+    level = np.arange(n_levels)[None, None, :]
+    mode = np.arange(n_modes)[None, :, None]
     for k in range(n_steps - 1, -1, -1):
-        p = power[k][None, ..., None] + extra[:, None, None, None, None]
-        r = np.where(p >= 0.0, r_dis, r_chg)
-        disc = uoc**2 - 4.0 * p * r
-        current = 2.0 * p / (uoc + np.sqrt(np.maximum(disc, 0.0)))
-        ok = (disc >= 0.0) & (current <= i_dis_max) & (current >= -i_chg_max) & level_ok[k][None, ..., None]
-        if n_soc > 1:
-            x = grid - current * dt / (capacity_as * soc_step)
-            ok &= (x >= -1.0) & (x < n_soc)
-            lo = np.floor(np.where(ok, x, 0.0)).astype(np.int64)
-            frac = np.where(ok, x, 0.0) - lo
-            v = value[k + 1].reshape(n_gears * n_modes, -1)
-            shape = x.shape
-            flat_lo = (lo + PAD).reshape(shape[0], n_gears * n_modes, n_levels * n_soc)
-            v_lo = np.take_along_axis(v[None], flat_lo, axis=2).reshape(shape)
-            v_hi = np.take_along_axis(v[None], flat_lo + 1, axis=2).reshape(shape)
-            future = v_lo + frac * (v_hi - v_lo)
-        else:
-            future = np.broadcast_to(value[k + 1, :, :, PAD][None, :, :, None, None], ok.shape)
-        cost = np.where(ok, fuel[k][None, ..., None] + future, INFEASIBLE)
-        best = cost.min(axis=3)
         for gp in range(n_gears):
+            gear = np.arange(max(gp - 1, 0), min(gp + 2, n_gears))[:, None, None]
             for mp in range(n_modes):
-                reach = gear_step[gp] <= 1
-                variant = starts[mp].astype(np.int64) if has_off else np.zeros(n_modes, np.int64)
-                candidates = best[variant[None, :], np.arange(n_gears)[:, None], np.arange(n_modes)[None, :]]
-                penalty = alpha * gear_step[gp][:, None] + beta * starts[mp][None, :]
-                total = np.where(reach[:, None, None], candidates + penalty[..., None], INFEASIBLE)
-                value[k, gp, mp, PAD:PAD + n_soc] = np.minimum(total.min(axis=(0, 1)), INFEASIBLE)
+                # Every control from (gp, mp): axes (next gear, next engine state, torque level), then SoC.
+                start = mode_on[mode] & ~mode_on[mp]
+                stage = fuel[k, gear, mode, level] + alpha * np.abs(gear - gp) + beta * start
+                ok = np.broadcast_to(level < levels[k, gear, mode], stage.shape)[..., None]
+                rows = value[k + 1, gear, mode][:, :, 0, :]
+                if n_soc > 1:
+                    p = (power[k, gear, mode, level] + start_power * start)[..., None]
+                    r = np.where(p >= 0.0, r_dis, r_chg)
+                    disc = uoc**2 - 4.0 * p * r
+                    current = 2.0 * p / (uoc + np.sqrt(np.maximum(disc, 0.0)))
+                    x = grid - current * dt / (capacity_as * soc_step)
+                    ok = ok & (disc >= 0.0) & (current <= i_dis_max) & (current >= -i_chg_max) & (x >= -1.0) & \
+                        (x < n_soc)
+                    x = np.where(ok, x, 0.0)
+                    lo = np.floor(x).astype(np.int64) + PAD
+                    lo_rows = np.broadcast_to(rows[:, :, None, :], lo.shape[:3] + (rows.shape[-1],))
+                    v_lo = np.take_along_axis(lo_rows, lo, axis=3)
+                    v_hi = np.take_along_axis(lo_rows, lo + 1, axis=3)
+                    future = v_lo + (x - (lo - PAD)) * (v_hi - v_lo)
+                else:
+                    future = rows[:, :, None, PAD:PAD + 1]
+                cost = np.where(ok, stage[..., None] + future, INFEASIBLE)
+                value[k, gp, mp, PAD:PAD + n_soc] = np.minimum(cost.min(axis=(0, 1, 2)), INFEASIBLE)
     return value
 
 
