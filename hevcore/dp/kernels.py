@@ -493,7 +493,7 @@ def _candidates(cost, landing, fuel, power, k, g, m, n_lev, extra, pen, value, s
             new_soc = soc - current * soc_per_amp
             x = (new_soc - soc_lo) / soc_step
             ok = (disc >= 0.0) & (current <= i_dis_max) & (current >= -i_chg_max) & (x >= -1.0) & (x < n_soc)
-            x = min(max(x, -1.0), n_soc - 1.0)
+            x = x if ok else 0.0
             lo = int(np.floor(x))
             i = base + uintp(lo + PAD)
             future = flat[i] + (x - lo) * (flat[i + uintp(1)] - flat[i])
