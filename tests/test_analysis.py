@@ -39,7 +39,7 @@ def test_sources_add_up_and_stay_non_negative(udds, icev_udds, settings):
 
 
 def test_recovered_energy_bounded_by_braking_energy(hev12_udds):
-    from hevcore.analysis.fuel_by_source import recovered_braking_energy_j
+    from hevcore.analysis.saving_by_source import recovered_braking_energy_j
 
     braking = -hev12_udds.trace["wheel_power_w"].clip(upper=0).sum()
     assert 0 < recovered_braking_energy_j(hev12_udds.trace) < braking

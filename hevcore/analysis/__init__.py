@@ -1,13 +1,27 @@
-"""The study (Sec. VI): fuel saving by source, the motor-size sweep of a trip and of the library, and summaries."""
+"""The study (Sec. VI): fuel saving by source, the motor-size sweep of a trip and of the library, and summaries.
 
-from hevcore.analysis.fuel_by_source import FuelBreakdown, fuel_by_source
-from hevcore.analysis.study import RESULTS_PATH, load_results, run_study, select_cycles, write_results
-from hevcore.analysis.summaries import (average_bsfc, recommended_motor, regen_vs_deceleration, saving_by_driver,
-                                        saving_by_motor, smoothing_by_driver, source_split)
-from hevcore.analysis.trip_sweep import COLUMNS, DRIVINGS, STUDY_MOTORS_KW, sweep_trip
+Names are imported on first use, so that reading and summarising the shipped results does not load the optimiser
+(and Numba) until a solve is needed.
+"""
 
-__all__ = [
-    "COLUMNS", "DRIVINGS", "FuelBreakdown", "RESULTS_PATH", "STUDY_MOTORS_KW", "average_bsfc", "fuel_by_source",
-    "load_results", "recommended_motor", "regen_vs_deceleration", "run_study", "saving_by_driver", "saving_by_motor",
-    "select_cycles", "smoothing_by_driver", "source_split", "sweep_trip", "write_results",
-]
+from importlib import import_module
+
+_HOMES = {
+    "FuelBreakdown": "saving_by_source", "fuel_by_source": "saving_by_source",
+    "RESULTS_PATH": "results", "load_results": "results", "run_study": "study", "select_cycles": "study",
+    "write_results": "study",
+    "average_bsfc": "summaries", "recommended_motor": "summaries", "regen_vs_deceleration": "summaries",
+    "saving_by_driver": "summaries", "saving_by_motor": "summaries", "smoothing_by_driver": "summaries",
+    "source_split": "summaries",
+    "COLUMNS": "trip_sweep", "DRIVINGS": "trip_sweep", "STUDY_MOTORS_KW": "trip_sweep", "sweep_trip": "trip_sweep",
+}
+
+__all__ = sorted(_HOMES)
+
+
+def __getattr__(name: str):
+    if name not in _HOMES:
+        raise AttributeError(f"module 'hevcore.analysis' has no attribute {name!r}")
+    value = getattr(import_module(f"hevcore.analysis.{_HOMES[name]}"), name)
+    globals()[name] = value
+    return value

@@ -18,6 +18,7 @@ from typing import Sequence
 import pandas as pd
 
 from hevcore import MODEL_VERSION
+from hevcore.analysis.results import CACHE_DIR, RESULTS_PATH
 from hevcore.analysis.trip_sweep import COLUMNS, STUDY_MOTORS_KW, sweep_trip
 from hevcore.atomic_write import replacing, write_atomic
 from hevcore.components.parameter_file import DATA_DIR
@@ -25,10 +26,6 @@ from hevcore.cycles import get_cycle, list_cycles
 from hevcore.dp.settings import ControlSettings, default_settings
 from hevcore.errors import HevcoreError
 
-RESULTS_DIR = DATA_DIR.parent / "results"
-RESULTS_PATH = RESULTS_DIR / "study.parquet"
-SUMMARY_PATH = RESULTS_DIR / "study_summary.csv"
-CACHE_DIR = RESULTS_DIR / ".cache"
 
 
 def select_cycles(spec: str = "urban") -> list[str]:
@@ -126,11 +123,3 @@ def write_results(table: pd.DataFrame, path: Path = RESULTS_PATH) -> Path:
     summary_path = path.with_name(path.stem + "_summary.csv")
     write_atomic(summary_path, summary.to_csv(index=False, float_format="%.4f"))
     return summary_path
-
-
-def load_results(path: Path = RESULTS_PATH) -> pd.DataFrame:
-    """The study table (shipped in data/results, or written by ``python -m hevcore study``)."""
-    path = Path(path)
-    if not path.exists():
-        raise HevcoreError(f"no study results at {path}: run python -m hevcore study")
-    return pd.read_parquet(path)

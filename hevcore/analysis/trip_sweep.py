@@ -12,7 +12,7 @@ from typing import Callable, Mapping, Sequence
 import numpy as np
 import pandas as pd
 
-from hevcore.analysis.fuel_by_source import fuel_by_source
+from hevcore.analysis.saving_by_source import fuel_by_source
 from hevcore.cycles.drive_cycle import DriveCycle
 from hevcore.dp.settings import ControlSettings, default_settings
 from hevcore.dp.solver import Solution, solve

@@ -1,0 +1,180 @@
+"""Dashboard benchmark in a real browser (headless Chromium, as the browser tests drive it).
+
+Three timings against the targets of issue 7, each repeated, reported as medians:
+
+* results page: a fresh ``streamlit run app.py`` (Numba's cache on disk already warm), from the moment the server
+  answers to Motor sizing's figure drawn in a browser that has visited the app before (target 3 s); the same
+  from a browser with an empty cache is reported beside it;
+* new trace: in an open Trip explorer, choosing a trip nobody has solved yet (both drivings: four optimal solves),
+  from the choice to its numbers and trace drawn (target 1 s); opening a link to such a trip in a new tab, which
+  adds loading the page and starting a session, is reported beside it;
+* upload sweep: a 20-minute log uploaded on Your drive, from handing over the file to the sweep's plots drawn
+  (its twin plus 14 solves; target 10 s).
+
+Usage: ``python benchmarks/bench_dashboard.py [--repeat N] [--json]``. Exits 1 if a median misses its target.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import statistics
+import sys
+import tempfile
+import time
+from pathlib import Path
+from urllib.parse import urlencode
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from dashboard import e2e  # noqa: E402
+from hevcore.cycles import export_csv, is_urban, list_cycles  # noqa: E402
+
+TARGETS_S = {"results_page_first_load_s": 3.0, "new_trace_s": 1.0, "upload_sweep_20min_s": 10.0}
+CONTEXT = ("results_page_first_load_new_browser_s", "new_trip_link_s")
+"""Reported beside the targets, for context, without a target of their own."""
+LOG_DIR = e2e.ROOT / "build" / "bench"
+
+
+def warm_numba_cache() -> float:
+    """Load (or compile into the on-disk cache) the kernels once, in a separate process, as a deployment would."""
+    import subprocess
+    started = time.perf_counter()
+    subprocess.run([sys.executable, "-c", "from hevcore.cycles import get_cycle; from hevcore.dp import solve; "
+                    "from hevcore.powertrain import configure; c = get_cycle('udds'); "
+                    "solve(c.speed_mps, configure(12)); solve(c.speed_mps, configure(None))"],
+                   cwd=e2e.ROOT, check=True)
+    return time.perf_counter() - started
+
+
+def results_page_first_load(open_page, repeat: int, name: str) -> list[float]:
+    """Seconds from a fresh server answering to Motor sizing's figure drawn, over ``repeat`` fresh servers."""
+    times = []
+    for i in range(repeat):
+        with e2e.running_server(LOG_DIR / f"{name}-{i}.log") as server:
+            page = open_page()
+            page.goto(server.url + e2e.PAGE_PATHS["motor_sizing"])
+            e2e.wait_for_plots(page, 1)
+            times.append(time.monotonic() - server.started_s)
+            assert not e2e.problems(page), e2e.problems(page)
+            page.close()
+    return times
+
+
+def twenty_minute_trips(count: int, exclude_driver: str) -> list:
+    """Urban library trips closest to 20 minutes (none of ``exclude_driver``'s)."""
+    trips = sorted((c for c in list_cycles(source="cmap2007") if is_urban(c) and c.driver != exclude_driver),
+                   key=lambda c: abs(c.stats.duration_s - 1200))
+    return trips[:count]
+
+
+def one_drivers_trips(driver: str, count: int) -> list:
+    """Urban trips of one driver, so that the Trip selector lists them all."""
+    return [c for c in list_cycles(driver=driver) if is_urban(c)][:count]
+
+
+def new_traces(browser, server, trips) -> list[float]:
+    """In one open Trip explorer session, choose trips nobody has solved yet, one after the other: seconds from
+    the choice (Enter in the trip selector) to the new trace's numbers drawn and the run finished."""
+    from dashboard.compute import trip_label
+
+    page = browser.new_page()
+    page.goto(server.url + e2e.PAGE_PATHS["trip_explorer"] + "?" + urlencode({"trip": trips[0].id}))
+    e2e.wait_until_idle(page, plots=1)
+    times = []
+    for cycle in trips[1:]:
+        numbers = '[data-testid="stMetricValue"]'
+        before = page.locator(numbers).first.inner_text()
+        box = page.locator('[data-testid="stSelectbox"]').nth(1)
+        box.click()
+        page.keyboard.type(trip_label(cycle).split(" · ")[0])
+        started = time.perf_counter()
+        page.keyboard.press("Enter")
+        e2e.wait_for_change(page, numbers, before)
+        times.append(time.perf_counter() - started)
+        assert cycle.id in page.url, page.url
+        assert not e2e.problems(page), e2e.problems(page)
+    page.close()
+    return times
+
+
+def new_trip_links(browser, server, trips) -> list[float]:
+    """A link to a trip nobody has solved yet opened in a new tab: seconds from navigation to the trace drawn
+    (includes loading the page and starting a session; no target, reported for context)."""
+    times = []
+    for cycle in trips:
+        page = browser.new_page()
+        started = time.perf_counter()
+        page.goto(server.url + e2e.PAGE_PATHS["trip_explorer"] + "?" + urlencode({"trip": cycle.id}))
+        e2e.wait_for_plots(page, 1)
+        times.append(time.perf_counter() - started)
+        assert not e2e.problems(page), e2e.problems(page)
+        page.close()
+    return times
+
+
+def upload_sweeps(browser, server, trips, folder: Path) -> list[float]:
+    """Seconds from handing a 20-minute log to the uploader to the sweep's plots drawn, one new log each time."""
+    times = []
+    for i, cycle in enumerate(trips):
+        log = folder / f"drive_{i}.csv"
+        log.write_text(export_csv(cycle))
+        page = browser.new_page()
+        page.goto(server.url + e2e.PAGE_PATHS["your_drive"])
+        e2e.wait_until_idle(page)
+        started = time.perf_counter()
+        e2e.upload(page, log)
+        e2e.wait_for_plots(page, 5)
+        times.append(time.perf_counter() - started)
+        assert not e2e.problems(page), e2e.problems(page)
+        page.close()
+    return times
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=5, help="repetitions of each timing (default 5)")
+    parser.add_argument("--json", action="store_true", help="print the results as JSON")
+    args = parser.parse_args(argv)
+    why = e2e.missing_requirements()
+    if why:
+        print(f"error: {why}", file=sys.stderr)
+        return 2
+    warm_s = warm_numba_cache()
+    trips = twenty_minute_trips(2 * args.repeat + 1, exclude_driver="D2")
+    own = one_drivers_trips("D2", args.repeat + 1)
+    viewport = {"width": 1440, "height": 1600}
+    with e2e.chromium() as browser, tempfile.TemporaryDirectory() as folder:
+        # A returning visitor: one browser profile whose HTTP cache holds Streamlit's scripts from a first visit.
+        returning = browser.new_context(viewport=viewport)
+        results_page_first_load(returning.new_page, 1, "first-visit")
+        timings = {"results_page_first_load_s": results_page_first_load(returning.new_page, args.repeat, "results"),
+                   "results_page_first_load_new_browser_s": results_page_first_load(
+                       lambda: browser.new_page(viewport=viewport), args.repeat, "results-new-browser")}
+        with e2e.running_server(LOG_DIR / "warm.log") as server:
+            new_trip_links(browser, server, trips[:1])  # the server's first solve loads the kernels
+            timings["new_trace_s"] = new_traces(returning, server, own)
+            timings["new_trip_link_s"] = new_trip_links(returning, server, trips[1:1 + args.repeat])
+            timings["upload_sweep_20min_s"] = upload_sweeps(returning, server, trips[1 + args.repeat:], Path(folder))
+    report = {"numba_warm_up_s": round(warm_s, 2), "repeat": args.repeat,
+              "upload_minutes": [round(c.stats.duration_s / 60, 1) for c in trips[1 + args.repeat:]],
+              "new_trace_minutes": [round(c.stats.duration_s / 60, 1) for c in own[1:]]}
+    failed = []
+    for name, values in timings.items():
+        median = statistics.median(values)
+        report[name] = {"median": round(median, 3), "min": round(min(values), 3), "max": round(max(values), 3),
+                        "target": TARGETS_S.get(name), "runs": [round(v, 3) for v in values]}
+        if name in TARGETS_S and median > TARGETS_S[name]:
+            failed.append(name)
+    if args.json:
+        print(json.dumps(report, indent=2))
+    else:
+        for name in (*TARGETS_S, *CONTEXT):
+            r = report[name]
+            target = f"target {r['target']:g} s, {'MISSED' if name in failed else 'ok'}" if r["target"] else "context"
+            print(f"{name:40s} median {r['median']:6.2f} s  (min {r['min']:.2f}, max {r['max']:.2f}; {target})")
+    return 1 if failed else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,191 @@
+"""End-to-end harness: start ``streamlit run app.py`` on a free local port and drive it with headless Chromium
+(Debian's ``chromium`` package, driven by Playwright), for the browser tests and the dashboard benchmark.
+
+Playwright's own browser download is not used: the system Chromium at ``CHROMIUM`` is launched with the flags
+below (no sandbox as root, no GPU, no background network traffic).
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import socket
+import subprocess
+import sys
+import time
+import urllib.request
+from contextlib import contextmanager
+from pathlib import Path
+from typing import Iterator
+
+ROOT = Path(__file__).resolve().parents[1]
+CHROMIUM = "/usr/bin/chromium"
+CHROMIUM_ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                 "--disable-component-update", "--disable-sync", "--no-first-run"]
+INSTALL_HINT = ("the browser tests need Debian's Chromium at /usr/bin/chromium and Playwright for Python: "
+                "run `apt-get install -y chromium` (as root) and `python -m pip install -r requirements.txt`")
+
+FIGURES_JS = ("n => Array.from(document.querySelectorAll('.js-plotly-plot'))"
+              ".filter(e => e.querySelector('.main-svg') && (e.data || [])"
+              ".some(t => ['x', 'y', 'z'].some(k => t[k] && (t[k].length > 0 || (t[k].bdata || '').length > 0))))"
+              ".length >= n")
+"""Whether at least n figures are drawn: plotly plots with data, plain or base64 arrays (not layout.page's empty
+preload)."""
+ERRORS = '[data-testid="stException"], [data-testid="stAlertContentError"]'
+WARNINGS = '[data-testid="stAlertContentWarning"]'
+RUNNING = '[data-testid="stStatusWidget"]'
+NAVIGATION = '[data-testid="stSidebar"] [data-testid="stPageLink"]'
+
+PAGE_PATHS = {"home": "", "trip_explorer": "Trip_explorer", "motor_sizing": "Motor_sizing",
+              "savings_by_source": "Savings_by_source", "velocity_smoothing": "Velocity_smoothing",
+              "your_drive": "Your_drive", "components": "Components"}
+"""URL path of each page (Streamlit serves pages/N_Name.py at /Name)."""
+
+
+def missing_requirements() -> str | None:
+    """Why the browser tests cannot run here, or None when they can."""
+    if not Path(CHROMIUM).exists() and shutil.which("chromium") is None:
+        return f"Chromium is not installed; {INSTALL_HINT}"
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return f"Playwright is not installed; {INSTALL_HINT}"
+    return None
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Server:
+    """A ``streamlit run app.py`` process on 127.0.0.1, its log in a file; started once ``/_stcore/health``
+    answers."""
+
+    def __init__(self, log_path: Path, port: int | None = None) -> None:
+        self.port = port or free_port()
+        self.url = f"http://127.0.0.1:{self.port}/"
+        self.log_path = log_path
+        self.process: subprocess.Popen | None = None
+        self.started_s = 0.0
+
+    def start(self, timeout_s: float = 60.0) -> "Server":
+        env = dict(os.environ, PYTHONUNBUFFERED="1")
+        command = [sys.executable, "-m", "streamlit", "run", "app.py", "--server.headless", "true",
+                   "--server.address", "127.0.0.1", "--server.port", str(self.port),
+                   "--server.fileWatcherType", "none", "--browser.gatherUsageStats", "false"]
+        self.log_path.parent.mkdir(parents=True, exist_ok=True)
+        log = self.log_path.open("w")
+        self.process = subprocess.Popen(command, cwd=ROOT, env=env, stdout=log, stderr=subprocess.STDOUT)
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                raise RuntimeError(f"streamlit exited with {self.process.returncode}; see {self.log_path}")
+            try:
+                with urllib.request.urlopen(self.url + "_stcore/health", timeout=1) as response:
+                    if response.status == 200:
+                        self.started_s = time.monotonic()
+                        return self
+            except OSError:
+                time.sleep(0.1)
+        self.stop()
+        raise RuntimeError(f"streamlit did not answer within {timeout_s:.0f} s; see {self.log_path}")
+
+    def stop(self) -> None:
+        if self.process is not None and self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                self.process.kill()
+                self.process.wait()
+        self.process = None
+
+    def log(self) -> str:
+        return self.log_path.read_text() if self.log_path.exists() else ""
+
+
+@contextmanager
+def running_server(log_path: Path) -> Iterator[Server]:
+    server = Server(log_path).start()
+    try:
+        yield server
+    finally:
+        server.stop()
+
+
+@contextmanager
+def chromium() -> Iterator[object]:
+    """A headless Chromium browser (Playwright's sync API)."""
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        browser = playwright.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+        try:
+            yield browser
+        finally:
+            browser.close()
+
+
+def wait_until_idle(page, plots: int = 0, timeout_ms: float = 60_000) -> None:
+    """Wait until the script run has finished and at least ``plots`` plotly charts are drawn."""
+    page.wait_for_selector('[data-testid="stAppViewContainer"]', timeout=timeout_ms)
+    # Every page draws the navigation first (dashboard.layout.page): the script has started.
+    page.wait_for_function("selector => document.querySelectorAll(selector).length >= 7", arg=NAVIGATION,
+                           timeout=timeout_ms)
+    if plots:
+        page.wait_for_function(FIGURES_JS, arg=plots, timeout=timeout_ms)
+    # Streamlit shows its status widget ("Running...") only while a script run is going on.
+    for _ in range(2):  # idle twice, a moment apart: a rerun may start right after the first one
+        page.wait_for_function("selector => document.querySelector(selector) === null", arg=RUNNING,
+                               timeout=timeout_ms)
+        page.wait_for_timeout(250)
+
+
+def wait_for_plots(page, plots: int, timeout_ms: float = 60_000) -> None:
+    """Wait until ``plots`` plotly charts are drawn and the script run has finished, without extra settling
+    time (for timings; ``wait_until_idle`` is the more patient one)."""
+    page.wait_for_function(FIGURES_JS, arg=plots, timeout=timeout_ms)
+    page.wait_for_function("selector => document.querySelector(selector) === null", arg=RUNNING,
+                           timeout=timeout_ms)
+
+
+def wait_for_change(page, selector: str, before: str, timeout_ms: float = 60_000) -> None:
+    """Wait until the first element matching ``selector`` no longer reads ``before`` and the run has finished."""
+    page.wait_for_function("([selector, before]) => { const e = document.querySelector(selector);"
+                           " return e !== null && e.innerText !== before; }", arg=[selector, before],
+                           timeout=timeout_ms)
+    page.wait_for_function("selector => document.querySelector(selector) === null", arg=RUNNING,
+                           timeout=timeout_ms)
+
+
+def choose(page, label: str, option_text: str, index: int = 0) -> None:
+    """Pick an option of the ``index``-th selectbox labelled ``label`` by typing it and pressing Enter."""
+    box = page.locator('[data-testid="stSelectbox"]').filter(has_text=label).nth(index)
+    box.click()
+    page.keyboard.type(option_text)
+    page.keyboard.press("Enter")
+
+
+def figure_count(page) -> int:
+    """Figures drawn on the page (plotly plots with data)."""
+    for n in range(20, -1, -1):
+        if page.evaluate(FIGURES_JS, n):
+            return n
+    return 0
+
+
+def problems(page) -> list[str]:
+    """Error elements, tracebacks and Streamlit's 'page not found' on the page, as text."""
+    found = [f"error element: {text}" for text in page.locator(ERRORS).all_inner_texts()]
+    body = page.inner_text("body")
+    for marker in ("Traceback (most recent call last)", "Page not found"):
+        if marker in body:
+            found.append(f"text on the page: {marker}")
+    return found
+
+
+def upload(page, path: Path) -> None:
+    """Put a file into the page's (first) file uploader."""
+    page.locator('[data-testid="stFileUploader"] input[type="file"]').set_input_files(str(path))
