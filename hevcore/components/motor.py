@@ -29,7 +29,7 @@ from hevcore.components.torque_converter import RPM
 from hevcore.errors import ComponentError
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def electric_power(torque_nm: float, speed_radps: float, copper_w_per_nm2: float, speed_loss_w: float) -> float:
     """P_m = T w + L(w, T) (eq. 13), W, with L split into copper loss and the speed-only losses; 0 at zero torque."""
     if torque_nm == 0.0:

@@ -16,7 +16,7 @@ RPM = np.pi / 30.0
 """One rpm in rad/s."""
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def slip_torques(speed_ratio_axis, torque_ratio, k_factor, pump_speed_radps, speed_ratio):
     """Pump and turbine torque, tau_tcp = (omega_pump / K(SR))^2 and tau_tct = tau_tcp TR(SR) (eq. 6b-c), N m."""
     pump = (pump_speed_radps / interp1(speed_ratio_axis, k_factor, speed_ratio)) ** 2

@@ -171,16 +171,17 @@ def _point_by_point(w, w0, v, v0, f, p, n_soc, uoc, r, scale, p_max, p_min, t_fi
 
 
 @njit(**_FAST)
-def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale):
-    """out[3 q + c, j]: displacement of level j at the start, middle and end (c = 0, 1, 2) of segment q.
+def _displacements(out, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale, q_lo, q_hi):
+    """out[3 q + c, j]: displacement of level j at the start, middle and end (c = 0, 1, 2) of segments
+    q_lo <= q < q_hi, and at the window's top (the last segment's end) in any case.
 
     One loop over levels per point, so that the square roots and divisions vectorise.
     """
-    for q in range(seg.shape[0]):
-        for c in range(3):
-            t = seg[q, c]
+    n_seg = seg.shape[0]
+    for row in range(3 * q_lo, 3 * n_seg):
+        if row < 3 * q_hi or row == 3 * n_seg - 1:
+            t = seg[row // 3, row % 3]
             u, rd, rc = uoc[t], r_dis[t], r_chg[t]
-            row = 3 * q + c
             for j in range(n_lev):
                 p = power[k, g, m, j] + extra_power
                 r = rd if p >= 0.0 else rc
@@ -204,10 +205,16 @@ def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uo
     ``segment_inverses(seg)``; ``disp`` (3 x segments, J), ``fit`` (segments, 6, J) and ``dominator`` (J) are
     scratch.
     """
-    _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale)
-    _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls)
-    _fits(fit, disp, seg, seg_inverse, n_lev, n_soc)
     n_seg = seg.shape[0]
+    # Only the segments that overlap the points asked for.
+    q_lo, q_hi = 0, n_seg
+    while seg[q_lo, 2] < t_first:
+        q_lo += 1
+    while seg[q_hi - 1, 0] >= t_stop:
+        q_hi -= 1
+    _displacements(disp, power, k, g, m, n_lev, extra_power, seg, uoc, r_dis, r_chg, scale, q_lo, q_hi)
+    _dominators(dominator, fuel, power, k, g, m, n_lev, extra_power, p_max_all, p_min_all, v_falls)
+    _fits(fit, disp, seg, seg_inverse, n_lev, n_soc, q_lo, q_hi)
     for j in range(n_lev):
         p = power[k, g, m, j] + extra_power
         f = fuel[k, g, m, j]
@@ -223,9 +230,9 @@ def relax(w, w0, fuel, power, k, g, m, n_lev, extra_power, v, v0, n_soc, seg, uo
             # The dominator overshoots the top where t - d(t) > n_soc - 1; two cells of margin cover the slow
             # change of d across the band and the padded top cell.
             first = max(first, int(np.floor(n_soc - 1 + disp[3 * n_seg - 1, dominator[j]])) - 2)
-        for q in range(n_seg):
+        for q in range(q_lo, q_hi):
             a, b = seg[q, 0], seg[q, 2]
-            if b < first or a >= t_stop:
+            if b < first:
                 continue
             d0, c1, c2, case = disp[3 * q, j], fit[q, 0, j], fit[q, 1, j], fit[q, 2, j]
             s = int(fit[q, 3, j])
@@ -295,13 +302,13 @@ def segment_inverses(seg):
 
 
 @njit(**_FAST)
-def _fits(fit, disp, seg, seg_inverse, n_lev, n_soc):
+def _fits(fit, disp, seg, seg_inverse, n_lev, n_soc, q_lo, q_hi):
     """Per segment q and level j, fit[q, :, j] = (c1, c2, case, s, t0, t1): the quadratic displacement
     d0 + c1 u + c2 u^2 (u = t - a, d0 = disp[3 q, j]) through its values at the segment's start, middle and end;
     the landing offset s at the start; whether every point lands in cell t - s (case 0), within one cell of it
-    (1) or further (2); and the points [t0, t1) whose interpolation stays within the padding. One branch-free loop
-    over levels per segment, which vectorises."""
-    for q in range(seg.shape[0]):
+    (1) or further (2); and the points [t0, t1) whose interpolation stays within the padding; for segments
+    q_lo <= q < q_hi. One branch-free loop over levels per segment, which vectorises."""
+    for q in range(q_lo, q_hi):
         a, mid, b = seg[q, 0], seg[q, 1], seg[q, 2]
         inv_end, inv_mid, inv_rest = seg_inverse[q, 0], seg_inverse[q, 1], seg_inverse[q, 2]
         length = float(b - a)

@@ -153,16 +153,18 @@ def solve_with(backward, forward, speed_mps: np.ndarray, powertrain: Powertrain,
 
 def summarise(trace: pd.DataFrame, powertrain: Powertrain, settings: ControlSettings) -> Totals:
     """Trip totals from a trace (fuel includes beta per start; see ``Totals``)."""
-    starts = int(trace["engine_start"].sum())
-    burnt = float(trace["fuel_rate_gps"].sum() * STEP_S)
+    column = {name: trace[name].to_numpy() for name in ("engine_start", "fuel_rate_gps", "speed_mps",
+                                                         "engine_power_w", "gear", "engine_on", "soc")}
+    starts = int(column["engine_start"].sum())
+    burnt = float(column["fuel_rate_gps"].sum() * STEP_S)
     fuel = burnt + settings.start_penalty_g * starts
-    distance_km = float(trace["speed_mps"].sum() * STEP_S / 1000.0)
-    positive_work = float(np.clip(trace["engine_power_w"], 0.0, None).sum() * STEP_S)
+    distance_km = float(column["speed_mps"].sum() * STEP_S / 1000.0)
+    positive_work = float(np.clip(column["engine_power_w"], 0.0, None).sum() * STEP_S)
     return Totals(
         fuel_g=fuel, distance_km=distance_km,
         fc_l_per_100km=gasoline().l_per_100km(fuel, distance_km) if distance_km > 0 else float("nan"),
-        soc_initial=float(trace["soc"].iloc[0]), soc_final=float(trace.attrs["soc_final"]),
-        engine_starts=starts, gear_shifts=int(np.abs(np.diff(np.concatenate([[1], trace["gear"].to_numpy()]))).sum()),
+        soc_initial=float(column["soc"][0]), soc_final=float(trace.attrs["soc_final"]),
+        engine_starts=starts, gear_shifts=int(np.abs(np.diff(column["gear"], prepend=1)).sum()),
         avg_bsfc_g_per_kwh=burnt / positive_work * J_PER_KWH if positive_work > 0 else float("nan"),
-        engine_on_share=float(trace["engine_on"].mean()),
+        engine_on_share=float(column["engine_on"].mean()),
     )

@@ -127,14 +127,14 @@ def backward_simulate(speed_mps: np.ndarray, powertrain: Powertrain) -> Drivelin
     )
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _slipping(speed, gearbox_speed, gearbox_torque, sr_axis, tr, k):
     """Shaft and turbine torque with the converter slipping at engine speed ``speed`` (eq. 6-7), N m."""
     pump, turbine = slip_torques(sr_axis, tr, k, speed, min(gearbox_speed / speed, 1.0))
     return pump + max(0.0, gearbox_torque - turbine), turbine
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, inline="always")
 def _shortfall(speed, gearbox_speed, gearbox_torque, accessory_w, sr_axis, tr, k, fl_speed, fl_torque):
     """Shaft torque the engine would need beyond its full load at ``speed`` with the converter slipping, N m."""
     crank, _ = _slipping(speed, gearbox_speed, gearbox_torque, sr_axis, tr, k)
