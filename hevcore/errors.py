@@ -15,3 +15,7 @@ class CycleError(HevcoreError):
 
 class InfeasibleError(HevcoreError):
     """The powertrain cannot follow the requested trace within its limits."""
+
+
+class SolverError(HevcoreError):
+    """A numerical solver did not converge on this input; the message says which and how far it got."""

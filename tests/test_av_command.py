@@ -43,3 +43,29 @@ def test_the_cycle_option_is_required(capsys):
     with pytest.raises(SystemExit) as exit_info:
         main(["av"])
     assert exit_info.value.code == 2 and "--cycle" in capsys.readouterr().err
+
+
+def test_gap_window_options_change_the_twin(capsys):
+    assert main(["av", "--cycle", "udds", "--json"]) == 0
+    shipped = json.loads(capsys.readouterr().out)
+    assert main(["av", "--cycle", "udds", "--json", "--max-time-gap-s", "1.5", "--standstill-max-gap-m", "4"]) == 0
+    tighter = json.loads(capsys.readouterr().out)
+    assert tighter["max_gap_m"] < shipped["max_gap_m"]
+    assert tighter["max_window_violation_m"] <= 0.01
+
+
+def test_an_impossible_gap_window_is_one_line(capsys):
+    assert main(["av", "--cycle", "udds", "--max-gap-m", "1"]) == 2
+    err = capsys.readouterr().err
+    assert "AVSettings needs" in err and "Traceback" not in err
+
+
+def test_defaults_come_from_the_component_file():
+    from hevcore.av import AVSettings
+    from hevcore.components import ParameterFile
+
+    shipped = ParameterFile("automated_driving")
+    settings = AVSettings()
+    assert settings.max_time_gap_s == shipped.number("following.max_time_gap_s")
+    assert settings.idm.desired_speed_mps == shipped.number("idm.desired_speed_mps")
+    assert settings.lead.free_gap_factor == shipped.number("lead.free_gap_factor")

@@ -33,6 +33,7 @@ from hevcore.av.gap_window import GapLine, GapWindow, WindowSlack, gap_window, l
 from hevcore.av.lead_reconstruction import LeadVehicle, trapezoid_position
 from hevcore.av.quadratic_program import QPSolution, QuadraticProgram, solve_qp
 from hevcore.av.settings import AVSettings
+from hevcore.errors import SolverError
 
 SLACK_RESOLUTION_M = 1e-6
 """Relaxations below this are solver noise, not slack, m; the relaxed window gets this much extra room too,
@@ -93,7 +94,7 @@ def follow_smoothly(lead: LeadVehicle, settings: AVSettings = AVSettings()) -> F
 
     Raises
     ------
-    RuntimeError
+    SolverError
         If even the relaxed problem does not converge (a numerical failure, not expected).
     """
     started = time.perf_counter()
@@ -108,7 +109,8 @@ def follow_smoothly(lead: LeadVehicle, settings: AVSettings = AVSettings()) -> F
                                     slack_upper + SLACK_RESOLUTION_M)
         solution = solve_qp(problem)
         if not solution.converged:
-            raise RuntimeError(f"car-following QP did not converge (KKT residual {solution.residual.max:.2e})")
+            raise SolverError(f"the automated car's smoothing problem did not converge (KKT residual "
+                              f"{solution.residual.max:.2e}); try other gap-window settings")
     # Round-off of order 1e-17 is removed where the bounds are exact: no reversing, at rest at both ends.
     speed = np.maximum(solution.z[n_samples:2 * n_samples], 0.0)
     speed[[0, -1]] = 0.0

@@ -3,11 +3,14 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 
+from hevcore.av.settings import AVSettings
 from hevcore.av.twin import AVTwin
 from hevcore.av.twin_cache import get_twin
 from hevcore.cycles import DriveCycle, get_cycle
+from hevcore.errors import HevcoreError
 
 
 def configure(parser: argparse.ArgumentParser) -> None:
@@ -15,6 +18,16 @@ def configure(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--cycle", required=True, metavar="ID",
                         help="built-in cycle id (see: python -m hevcore cycles)")
     parser.add_argument("--json", action="store_true", help="print JSON instead of text")
+    for name, text in WINDOW_OPTIONS.items():
+        parser.add_argument(f"--{name.replace('_', '-')}", dest=name, type=float, help=text)
+
+
+WINDOW_OPTIONS = {
+    "min_time_gap_s": "growth of the safety gap with speed, s (default 1.0)",
+    "standstill_max_gap_m": "largest gap at standstill, m (default 10)",
+    "max_time_gap_s": "growth of the largest gap with speed, s (default 3)",
+    "max_gap_m": "largest gap at any speed, m (default 100)",
+}
 
 
 def _driving_record(cycle: DriveCycle) -> dict[str, float]:
@@ -42,7 +55,12 @@ def _print_twin(twin: AVTwin, record: dict[str, object]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     """Print the twin of ``--cycle``; an unknown id raises ``CycleError``."""
-    twin = get_twin(get_cycle(args.cycle))
+    changes = {name: getattr(args, name) for name in WINDOW_OPTIONS if getattr(args, name) is not None}
+    try:
+        settings = dataclasses.replace(AVSettings(), **changes)
+    except ValueError as exc:
+        raise HevcoreError(str(exc)) from None
+    twin = get_twin(get_cycle(args.cycle), settings)
     record = twin_record(twin)
     if args.json:
         print(json.dumps(record, indent=1))

@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hevcore.av.defaults import default
+
 
 @dataclass(frozen=True)
 class IDMParameters:
@@ -29,12 +31,12 @@ class IDMParameters:
         Acceleration exponent delta, dimensionless.
     """
 
-    desired_speed_mps: float = 15.0
-    time_headway_s: float = 1.0
-    min_gap_m: float = 2.0
-    max_accel_mps2: float = 1.0
-    comfort_decel_mps2: float = 1.5
-    exponent: float = 4.0
+    desired_speed_mps: float = default("idm", "desired_speed_mps")
+    time_headway_s: float = default("idm", "time_headway_s")
+    min_gap_m: float = default("idm", "min_gap_m")
+    max_accel_mps2: float = default("idm", "max_accel_mps2")
+    comfort_decel_mps2: float = default("idm", "comfort_decel_mps2")
+    exponent: float = default("idm", "exponent")
 
     def __post_init__(self) -> None:
         for name in ("desired_speed_mps", "max_accel_mps2", "comfort_decel_mps2", "exponent"):

@@ -32,6 +32,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from hevcore.av.defaults import default
+
 from hevcore.av.idm import IDMParameters, free_road_ratio
 from hevcore.cycles.drive_cycle import STEP_S
 from hevcore.errors import CycleError
@@ -54,8 +56,8 @@ class LeadRules:
         The lead's speed cap above the human's top speed over the trip, m/s. [EST] 5 m/s (18 km/h).
     """
 
-    free_gap_factor: float = 2.0
-    speed_margin_mps: float = 5.0
+    free_gap_factor: float = default("lead", "free_gap_factor")
+    speed_margin_mps: float = default("lead", "speed_margin_mps")
 
     def __post_init__(self) -> None:
         if not self.free_gap_factor > 1.0:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from dataclasses import asdict, dataclass, field
 
+from hevcore.av.defaults import default
 from hevcore.av.idm import IDMParameters
 from hevcore.av.lead_reconstruction import LeadRules
 
@@ -40,14 +41,14 @@ class AVSettings:
         How the reconstruction treats what the IDM cannot explain.
     """
 
-    min_gap_m: float = 2.0
-    min_time_gap_s: float = 1.0
-    standstill_max_gap_m: float = 10.0
-    max_time_gap_s: float = 3.0
-    max_gap_m: float = 100.0
-    min_accel_mps2: float = -3.0
-    max_accel_mps2: float = 2.0
-    max_speed_mps: float = 45.0
+    min_gap_m: float = default("following", "min_gap_m")
+    min_time_gap_s: float = default("following", "min_time_gap_s")
+    standstill_max_gap_m: float = default("following", "standstill_max_gap_m")
+    max_time_gap_s: float = default("following", "max_time_gap_s")
+    max_gap_m: float = default("following", "max_gap_m")
+    min_accel_mps2: float = default("following", "min_accel_mps2")
+    max_accel_mps2: float = default("following", "max_accel_mps2")
+    max_speed_mps: float = default("following", "max_speed_mps")
     idm: IDMParameters = field(default_factory=IDMParameters)
     lead: LeadRules = field(default_factory=LeadRules)
 
