@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hevcore.components.grid_lookup import curve, surface, surface_rows
+from hevcore.components.grid_lookup import curve, surface
 from hevcore.components.parameter_file import ParameterFile
 from hevcore.components.torque_converter import RPM
 from hevcore.errors import ComponentError
@@ -81,12 +81,6 @@ class Engine:
     def fuel_rate_gps(self, speed_radps, torque_nm):
         """Fuel rate of the running engine, max(map, floor) (eq. 12), g/s."""
         return np.maximum(self.map_fuel_rate_gps(speed_radps, torque_nm), self.min_fuel_rate_gps)
-
-    def fuel_rate_rows_gps(self, speed_radps: np.ndarray, torque_nm: np.ndarray) -> np.ndarray:
-        """``fuel_rate_gps`` for many torques at each speed: ``speed_radps`` (n,), ``torque_nm`` (n, m), g/s."""
-        rate = surface_rows(self.fuel_speed_radps, self.fuel_torque_nm, self.fuel_rate_table_gps, speed_radps,
-                            torque_nm)
-        return np.maximum(rate, self.min_fuel_rate_gps)
 
     def bsfc_g_per_kwh_at(self, speed_radps, torque_nm):
         """Brake specific fuel consumption of the map, g/kWh (nan where brake power is not positive)."""

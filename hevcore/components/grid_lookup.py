@@ -67,17 +67,6 @@ def _interp2_flat(x_axis, y_axis, table, x, y):
     return out
 
 
-@njit(cache=True, nogil=True)
-def _interp2_rows(x_axis, y_axis, table, x, y):
-    out = np.empty(y.shape)
-    for r in range(x.size):
-        i, wx = segment(x_axis, x[r])
-        for c in range(y.shape[1]):
-            j, wy = segment(y_axis, y[r, c])
-            out[r, c] = bilinear(table, i, wx, j, wy)
-    return out
-
-
 def curve(axis: np.ndarray, values: np.ndarray, x) -> np.ndarray:
     """``interp1`` over an array of any shape; returns an array of that shape."""
     x = np.asarray(x, dtype=float)
@@ -92,10 +81,3 @@ def surface(x_axis: np.ndarray, y_axis: np.ndarray, table: np.ndarray, x, y) -> 
                          np.ascontiguousarray(table, float), x.ravel(), y.ravel())
     return flat.reshape(x.shape)
 
-
-def surface_rows(x_axis: np.ndarray, y_axis: np.ndarray, table: np.ndarray, x: np.ndarray,
-                 y: np.ndarray) -> np.ndarray:
-    """``interp2`` at (x[r], y[r, c]): many y per x, the x search done once per row. ``x`` is 1-D, ``y`` 2-D."""
-    return _interp2_rows(np.ascontiguousarray(x_axis, float), np.ascontiguousarray(y_axis, float),
-                         np.ascontiguousarray(table, float), np.ascontiguousarray(x, float),
-                         np.ascontiguousarray(y, float))
