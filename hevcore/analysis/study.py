@@ -51,12 +51,12 @@ def _components_digest() -> str:
     return digest.hexdigest()
 
 
-def job_key(cycle_id: str, motors: Sequence[float], settings: ControlSettings) -> str:
-    """Hash of everything a trip's rows depend on."""
+def job_key(cycle_id: str, motors: Sequence[float], settings: ControlSettings, components: str | None = None) -> str:
+    """Hash of everything a trip's rows depend on; ``components`` is ``_components_digest()`` if already known."""
     from hevcore.av import AVSettings
 
     payload = {
-        "model": MODEL_VERSION, "components": _components_digest(), "trace": get_cycle(cycle_id).digest,
+        "model": MODEL_VERSION, "components": components or _components_digest(), "trace": get_cycle(cycle_id).digest,
         "cycle": cycle_id, "av": AVSettings().as_dict(), "motors": [float(m) for m in motors],
         "settings": dataclasses.asdict(settings),
     }
@@ -90,7 +90,8 @@ def run_study(cycle_ids: Sequence[str], motors: Sequence[float] = STUDY_MOTORS_K
     settings = settings or default_settings()
     motors = tuple(float(m) for m in motors)
     cache_dir.mkdir(parents=True, exist_ok=True)
-    keys = {cycle_id: job_key(cycle_id, motors, settings) for cycle_id in cycle_ids}
+    components = _components_digest()
+    keys = {cycle_id: job_key(cycle_id, motors, settings, components) for cycle_id in cycle_ids}
     rows: dict[str, list[dict]] = {}
     for cycle_id, key in keys.items():
         cached = cache_dir / f"{key}.json"
