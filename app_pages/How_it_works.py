@@ -50,7 +50,7 @@ with layout.guarded():
             step = choices.choose(st.radio, "step", "Step", list(range(len(STEP_NAMES))), 0,
                                   format_func=lambda i: f"{i + 1}. {STEP_NAMES[i]}", parse=teaching.parse_step,
                                   to_text=lambda i: str(i + 1), horizontal=True)
-            teaching.keep_in_link("step", str(step + 1))
+            choices.write_url()  # a fragment's rerun does not reach choices.finish()
             teaching.say(teaching.STEP_WORDS[step])
             solution = split.solutions[step]
             columns = st.columns(3)
@@ -91,7 +91,7 @@ with layout.guarded():
                                    persist_state="session", help="Move the marker along the optimal path; the "
                                    "arrow keys step one second."))
             choices.keep("second", str(second))
-            teaching.keep_in_link("second", str(second))
+            choices.write_url()
             decision = explain_decision(teaching.kept_solve(cycle, motor_kw, whatif), second)
             teaching.say(teaching.decision_words(decision, float(cycle.speed_mps[second])))
             layers = teaching.cost_map_layers(cycle, motor_kw, whatif)

@@ -15,7 +15,7 @@ layout.page("Which motor?", "Which motor to fit, for human drivers and for an au
 
 RULES = ("abs:1", "abs:1.5", "abs:2", "abs:2.5", "abs:3", "abs:4", "abs:5",
          "rel:90", "rel:92.5", "rel:95", "rel:97.5", "rel:98", "rel:99", "npv")
-TABLE_RULES = ("abs:1.5", "rel:95", "npv")
+TABLE_RULES = ("abs:1.5", "rel:95")
 RESAMPLES = (500, 1000, 2000, 5000)
 DRIVE_CASES = {"epri": "EPRI's cost formulas", "doe_2025": "DOE's 2025 target (low case)"}
 DRIVE_FIELDS = ("motor_usd_per_kw", "motor_fixed_usd", "inverter_usd_per_kw", "inverter_fixed_usd")
@@ -130,18 +130,18 @@ with layout.guarded():
                                         "the driver has; human and automated share the draws.")
         seed = int(choices.number(st, "seed", "Bootstrap seed", 1.0, 0.0, 1e6, 1.0, width=160))
 
-    headline, curve_box, sure_box, table_box, robust_box = (st.container() for _ in range(5))
-    money_box = st.container()
-    money_box.subheader("At what cost")
-    inputs = money_box.expander("Economics: prices, use, discounting, costs (defaults and sources in "
-                                "data/economics.toml)", expanded=True)
-    economics = economic_inputs(choices, inputs, compute)
-    choices.finish()
+    headline, curve_box, sure_box, table_box, robust_box, money_box = (st.container() for _ in range(6))
 
-    rule = compute.rule(rule_name, economics)
-    npv_rule = compute.rule("npv", economics)
-    # The economics first: it is what an economic what-if changes, so it is drawn before the rest.
-    with money_box:
+    def economics_view():
+        """The economics: its inputs, the NPV of each motor and its best motor per driver and per estimate;
+        returns the Economics and the npv rule's answer. Everything an economic input changes is drawn here, so
+        that unless the page's rule is npv an economic what-if reruns only this part of the page."""
+        st.subheader("At what cost")
+        inputs = st.expander("Economics: prices, use, discounting, costs (defaults and sources in "
+                             "data/economics.toml)", expanded=True)
+        economics = economic_inputs(choices, inputs, compute)
+        choices.write_url()
+        npv_rule = compute.rule("npv", economics)
         money = compute.recommendation(npv_rule, driver, resamples, seed)
         columns = st.columns(2)
         for column, (driving, found) in zip(columns, money.drivings.items()):
@@ -188,6 +188,51 @@ with layout.guarded():
             st.caption(f"At {100 * alternative:g} % (OMB Circular A-4's other rate) the largest NPV is "
                        + " and ".join(f"{f.motor_kw:g} kW for the {DRIVING_NAMES[d]}"
                                       for d, f in other.drivings.items()) + ".")
+        st.markdown("**The largest NPV per driver**")
+        st.dataframe(per_driver_table([npv_rule]), hide_index=True, key="npv_per_driver")
+        if compute.sensitivity_stamp() is not None:
+            changes_table([npv_rule], "npv_changes")
+        return economics, money
+
+    def per_driver_table(rules):
+        """Per driver and trips, the motor under each rule with its share of resamples, human beside automated."""
+        table = compute.recommendations_by_driver(rules, resamples, seed)
+        table["answer"] = [answer_cell(kw, p) for kw, p in zip(table["motor_kw"], table["probability"])]
+        table["column"] = [f"{'human' if d == 'hd' else 'automated'} · {r}" for d, r in
+                           zip(table["driving"], table["rule"])]
+        wide = table.pivot_table(index=["driver", "trips"], columns="column", values="answer", aggfunc="first",
+                                 sort=False)
+        return wide[[f"{who} · {r.name}" for r in rules for who in ("human", "automated")]].reset_index()
+
+    def changes_table(rules, key: str) -> None:
+        """The sensitivity variants that change the recommended motor under ``rules``, or that none does."""
+        try:
+            changes = compute.recommendation_changes(rules)
+        except HevcoreError as exc:
+            st.warning(f"The sensitivity results cannot be read: {layout.sentence(str(exc))}")
+            return
+        changed = changes[changes["changed"]]
+        if changed.empty:
+            st.success("No variant of the sensitivity sweep changes the recommended motor under "
+                       + ", ".join(r.name for r in rules) + ".")
+        else:
+            st.markdown("**Estimates that change the recommended motor**")
+            st.dataframe(changed[["parameter", "level", "value", "description", "driving", "rule",
+                                  "base_motor_kw", "motor_kw"]], hide_index=True, key=key)
+
+    @st.fragment
+    def economics_fragment() -> None:
+        with layout.guarded():  # a fragment's own rerun is not inside the page's guard
+            economics_view()
+
+    # An economic input reruns the economics alone, unless the page's own answer is the npv rule's.
+    with money_box:
+        if rule_name == "npv":
+            economics, money = economics_view()
+        else:
+            economics_fragment()
+    choices.finish()
+    rule = compute.rule(rule_name, economics) if rule_name == "npv" else compute.rule(rule_name)
 
     answer = money if rule.kind == "npv" else compute.recommendation(rule, driver, resamples, seed)
 
@@ -230,16 +275,8 @@ with layout.guarded():
 
     with table_box:
         st.subheader("Per driver")
-        rules = [rule, *(compute.rule(name, economics) for name in TABLE_RULES if name != rule.name)]
-        table = compute.recommendations_by_driver(rules, resamples, seed)
-        table["answer"] = [answer_cell(kw, p) for kw, p in zip(table["motor_kw"], table["probability"])]
-        table["column"] = [f"{'human' if d == 'hd' else 'automated'} · {r}" for d, r in
-                           zip(table["driving"], table["rule"])]
-        wide = table.pivot_table(index=["driver", "trips"], columns="column", values="answer", aggfunc="first",
-                                 sort=False)
-        order = [f"{who} · {r.name}" for r in rules for who in ("human", "automated")]
-        wide = wide[order].reset_index()
-        st.dataframe(wide, hide_index=True, key="per_driver")
+        rules = [rule, *(compute.rule(name) for name in TABLE_RULES if name != rule.name)]
+        st.dataframe(per_driver_table(rules), hide_index=True, key="per_driver")
         st.caption("In brackets: the share of resamples giving the same motor. A driver with few trips is "
                    "resampled from few trips; with one trip the answer is certain only in this narrow sense.")
 
@@ -254,14 +291,6 @@ with layout.guarded():
             try:
                 spread, tornado_figure = tornado_chart(compute.sensitivity_stamp())
                 chart(tornado_figure, file_stem("tornado"), spread, key="tornado")
-                changes = compute.recommendation_changes(rules)
-                changed = changes[changes["changed"]]
-                if changed.empty:
-                    st.success("No variant of the sensitivity sweep changes the recommended motor under "
-                               + ", ".join(r.name for r in rules) + ".")
-                else:
-                    st.markdown("**Estimates that change the recommended motor**")
-                    st.dataframe(changed[["parameter", "level", "value", "description", "driving", "rule",
-                                          "base_motor_kw", "motor_kw"]], hide_index=True, key="changes")
+                changes_table(rules, "changes")
             except HevcoreError as exc:
                 st.warning(f"The sensitivity results cannot be read: {layout.sentence(str(exc))}")

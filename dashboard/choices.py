@@ -79,7 +79,11 @@ class Choices:
     def keep(self, key: str, text: str | None) -> None:
         """Put a choice into the URL if the page links it (None keeps it out, as for settings left at their
         defaults)."""
-        if text is not None and key in self.params:
+        if key not in self.params:
+            return
+        if text is None:
+            self.url.pop(key, None)  # a fragment's rerun may bring a setting back to its default
+        else:
             self.url[key] = text
 
     def choose(self, widget: Callable, key: str, label: str, options: Sequence, default, *,
@@ -129,6 +133,11 @@ class Choices:
         """Show the notes about the link and make the URL hold the current choices."""
         for note in self.notes:
             self._slot.warning(note, icon=":material/link_off:")
+        self.write_url()
+
+    def write_url(self) -> None:
+        """Make the URL hold the current choices (also from a fragment's rerun, which cannot show notes above the
+        page)."""
         if {key: st.query_params[key] for key in st.query_params} != self.url:
             st.query_params.from_dict(self.url)
 

@@ -201,13 +201,6 @@ def sankey_words(icev: ef.EnergyFlows, hybrid: ef.EnergyFlows, hybrid_name: str,
             f"recovers braking energy worth {pct(hybrid, ef.GENERATOR, ef.BRAKING):.0f} % of its fuel.")
 
 
-def keep_in_link(param: str, text: str) -> None:
-    """Put a choice made in a fragment into the URL (a fragment's rerun does not reach the page's
-    ``Choices.finish``)."""
-    if st.query_params.get(param) != text:
-        st.query_params[param] = text
-
-
 def parse_step(raw: str) -> int:
     """A link's ``step`` (1 to 5) as the index of a step."""
     number = int(raw)

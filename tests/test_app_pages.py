@@ -525,9 +525,15 @@ def test_which_motor_draws_every_section_with_the_default_rule():
     assert {"low", "high"} <= {t["name"] for t in specs[2]["data"]}
     assert not at.info
     changes = [d.value for d in at.dataframe if "parameter" in d.value.columns]
-    assert len(changes) == 1 and len(changes[0]) > 0
-    assert (changes[0]["motor_kw"] != changes[0]["base_motor_kw"]).all()
-    assert len(at.dataframe) == 3  # per driver, changes, economics
+    # The page's threshold rules in their section; the npv rule's with the economics, which it depends on.
+    assert len(changes) == 2 and all(len(c) > 0 for c in changes)
+    assert set(changes[0]["rule"]) <= {"abs:1.5", "rel:95"} and set(changes[1]["rule"]) == {"npv"}
+    assert all((c["motor_kw"] != c["base_motor_kw"]).all() for c in changes)
+    assert len(at.dataframe) == 5  # per driver, changes, economics, npv per driver, npv changes
+    per_driver, npv_per_driver = (d.value for d in at.dataframe if "driver" in d.value.columns)
+    assert "human · abs:1.5" in per_driver.columns and "automated · rel:95" in per_driver.columns
+    assert list(npv_per_driver.columns) == ["driver", "trips", "human · npv", "automated · npv"]
+    assert list(npv_per_driver["driver"]) == list(per_driver["driver"])
     assert at.query_params["rule"] == "abs:1.5" and at.query_params["driver"] == "all"
     assert "fuel_usd_per_gal" not in at.query_params  # defaults stay out of the link
 

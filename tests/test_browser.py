@@ -296,6 +296,33 @@ def test_which_motor_economic_input_changes_the_answer(browser, server):
         page.close()
 
 
+def test_which_motor_economic_input_under_a_threshold_rule_keeps_the_link(browser, server):
+    """Under a threshold rule an economic input reruns the economics alone (a fragment): the answers above stay,
+    the largest NPV changes, and the link keeps every choice with the new price, and drops it back at the
+    default."""
+    page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], driver="D1")
+    try:
+        def metrics() -> list[str]:
+            return page.locator('[data-testid="stMetric"]').all_inner_texts()
+
+        before = metrics()
+        box = page.get_by_role("spinbutton", name="Fuel price ($/gal)")
+        box.fill("9")
+        e2e.rerun(page, lambda: box.press("Enter"), EXPECTED_PLOTS["which_motor"])
+        assert e2e.problems(page) == [], server.log()[-3000:]
+        after = metrics()
+        assert after[:4] == before[:4]  # the motors and gains under abs:1.5
+        assert after[4:] != before[4:]  # the largest NPV
+        kept = link(page)
+        assert (kept["driver"], kept["rule"], kept["fuel_usd_per_gal"]) == ("D1", "abs:1.5", "9")
+        box.fill("3.3")
+        e2e.rerun(page, lambda: box.press("Enter"), EXPECTED_PLOTS["which_motor"])
+        assert "fuel_usd_per_gal" not in link(page) and link(page)["driver"] == "D1"
+        assert metrics() == before
+    finally:
+        page.close()
+
+
 # --- real-time controllers ----------------------------------------------------------------------------------------
 
 def test_a_real_time_controller_beside_the_optimum_from_page_to_page(browser, server):
