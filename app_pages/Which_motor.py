@@ -191,7 +191,7 @@ with layout.guarded():
         st.markdown("**The largest NPV per driver**")
         st.dataframe(per_driver_table([npv_rule]), hide_index=True, key="npv_per_driver")
         if compute.sensitivity_stamp() is not None:
-            changes_table([npv_rule], "npv_changes")
+            changes_table([npv_rule], "npv_changes", "the motor with the largest NPV")
         return economics, money
 
     def per_driver_table(rules):
@@ -204,8 +204,9 @@ with layout.guarded():
                                  sort=False)
         return wide[[f"{who} · {r.name}" for r in rules for who in ("human", "automated")]].reset_index()
 
-    def changes_table(rules, key: str) -> None:
-        """The sensitivity variants that change the recommended motor under ``rules``, or that none does."""
+    def changes_table(rules, key: str, what: str = "the recommended motor") -> None:
+        """The sensitivity variants that change ``what`` (the motor recommended under ``rules``), or that none
+        does."""
         try:
             changes = compute.recommendation_changes(rules)
         except HevcoreError as exc:
@@ -213,10 +214,10 @@ with layout.guarded():
             return
         changed = changes[changes["changed"]]
         if changed.empty:
-            st.success("No variant of the sensitivity sweep changes the recommended motor under "
+            st.success(f"No variant of the sensitivity sweep changes {what} under "
                        + ", ".join(r.name for r in rules) + ".")
         else:
-            st.markdown("**Estimates that change the recommended motor**")
+            st.markdown(f"**Estimates that change {what}**")
             st.dataframe(changed[["parameter", "level", "value", "description", "driving", "rule",
                                   "base_motor_kw", "motor_kw"]], hide_index=True, key=key)
 
