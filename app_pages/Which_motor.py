@@ -227,13 +227,14 @@ with layout.guarded():
             economics_view()
 
     # An economic input reruns the economics alone, unless the page's own answer is the npv rule's.
+    economics = money = None
     with money_box:
         if rule_name == "npv":
             economics, money = economics_view()
         else:
             economics_fragment()
     choices.finish()
-    rule = compute.rule(rule_name, economics) if rule_name == "npv" else compute.rule(rule_name)
+    rule = compute.rule(rule_name, economics)
 
     answer = money if rule.kind == "npv" else compute.recommendation(rule, driver, resamples, seed)
 
