@@ -387,6 +387,11 @@ def test_the_second_slider_moves_the_marker_and_the_decision(browser, server):
                                ".map(e => e.data).find(d => d.some(t => t.type === 'heatmap'))[2].x[0]")
         assert marker == 301
         assert elapsed < 5  # the target (0.5 s) is benchmarked; here it must not rerun the solves
+        from hevcore.analysis.mechanisms import STEP_NAMES
+
+        step = page.locator('[data-testid="stRadio"]').get_by_text(f"3. {STEP_NAMES[2]}", exact=True)
+        e2e.rerun(page, step.click, 4)  # the other fragment: both keep the link whole
+        assert (link(page)["step"], link(page)["second"]) == ("3", "301")
         e2e.full_height_screenshot(page, SHOTS / "journey_how_it_works_second.png")
     finally:
         page.close()
