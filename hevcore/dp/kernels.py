@@ -247,7 +247,7 @@ def _any_cell(w, w0, future, level, a, t0, t1, n_soc):
             continue
         lo = int(np.floor(x))
         i = future.base + PAD + lo
-        w[w0 + t] = min(w[w0 + t], f + v[i] + (x - lo) * (v[i + 1] - v[i]))
+        w[w0 + t] = min(w[w0 + t], float32(f + v[i] + (x - lo) * (v[i + 1] - v[i])))
 
 
 @njit(**_FAST)
@@ -264,7 +264,7 @@ def _point_by_point(w, w0, future, f, p, cells, scale, t_first, t_stop):
             if -1.0 <= x < n_soc:
                 lo = int(np.floor(x))
                 i = future.base + PAD + lo
-                w[w0 + t] = min(w[w0 + t], f + v[i] + (x - lo) * (v[i + 1] - v[i]))
+                w[w0 + t] = min(w[w0 + t], float32(f + v[i] + (x - lo) * (v[i + 1] - v[i])))
 
 
 @njit(**_FAST)
@@ -340,7 +340,9 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
         a, b = seg[q, 0], seg[q, 2]
         for r in range(n_runs):
             # A one-cell level waits for the next one over the same points, and the two are relaxed together.
-            held, held_t0, held_t1 = -1, 0, 0
+            # Typed, not literal, from the start: Numba would otherwise compile the callees once more for the
+            # literal values it meets first (as for every literal argument below).
+            held, held_t0, held_t1 = np.int64(-1), np.int64(0), np.int64(0)
             for j in range(n_lev):
                 start, stop = max(max(runs[r, 0], first[j]), a), min(runs[r, 1], b + 1)
                 if stop <= start:
@@ -480,6 +482,7 @@ def backward_pass(inputs, cells, work):
     for m in range(n_modes):
         has_off = has_off or not mode_on[m]
     starts = has_off and n_soc > 1
+    pad = np.int64(PAD)
     for k in range(n_steps - 1, -1, -1):
         next_layer = (k + 1) * layer
         # First every landing without a start, then (the engine on after it was off) those with one: one call of
@@ -498,7 +501,7 @@ def backward_pass(inputs, cells, work):
                         if n_soc == 1:
                             for j in range(n_lev):
                                 w_run[row + PAD] = min(w_run[row + PAD],
-                                                       fuel[k, g, m, j] + value[next_layer + row + PAD])
+                                                       float32(fuel[k, g, m, j] + value[next_layer + row + PAD]))
                             continue
                         if n_lev == 0:
                             continue
@@ -518,8 +521,8 @@ def backward_pass(inputs, cells, work):
         here = k * layer
         for prev in range(n_gears * n_modes):
             out = here + prev * width
-            _fill(value, out, PAD, INFEASIBLE)
-            _fill(value, out + PAD + n_soc, PAD, INFEASIBLE)
+            _fill(value, out, pad, INFEASIBLE)
+            _fill(value, out + PAD + n_soc, pad, INFEASIBLE)
             _combine(value, uintp(out + PAD), w_run, w_start, nowhere, prev // n_modes, prev % n_modes, mode_on,
                      n_soc, width, penalties)
 
@@ -632,12 +635,13 @@ def _source(w_run, w_start, nowhere, g, m, gp, mp, mode_on, width, penalties):
 def _combine(value, out, w_run, w_start, nowhere, gp, mp, mode_on, n_soc, width, penalties):
     """V(i, gp, mp) = min over next gear and engine state of W + shift and start penalties (eq. 15), in one pass
     over the (at most two) engine states of the three reachable gears."""
-    a0, i0, p0 = _source(w_run, w_start, nowhere, gp - 1, 0, gp, mp, mode_on, width, penalties)
-    a1, i1, p1 = _source(w_run, w_start, nowhere, gp - 1, 1, gp, mp, mode_on, width, penalties)
-    a2, i2, p2 = _source(w_run, w_start, nowhere, gp, 0, gp, mp, mode_on, width, penalties)
-    a3, i3, p3 = _source(w_run, w_start, nowhere, gp, 1, gp, mp, mode_on, width, penalties)
-    a4, i4, p4 = _source(w_run, w_start, nowhere, gp + 1, 0, gp, mp, mode_on, width, penalties)
-    a5, i5, p5 = _source(w_run, w_start, nowhere, gp + 1, 1, gp, mp, mode_on, width, penalties)
+    off, on = np.int64(0), np.int64(1)  # typed: one compile of _source, not one per literal
+    a0, i0, p0 = _source(w_run, w_start, nowhere, gp - 1, off, gp, mp, mode_on, width, penalties)
+    a1, i1, p1 = _source(w_run, w_start, nowhere, gp - 1, on, gp, mp, mode_on, width, penalties)
+    a2, i2, p2 = _source(w_run, w_start, nowhere, gp, off, gp, mp, mode_on, width, penalties)
+    a3, i3, p3 = _source(w_run, w_start, nowhere, gp, on, gp, mp, mode_on, width, penalties)
+    a4, i4, p4 = _source(w_run, w_start, nowhere, gp + 1, off, gp, mp, mode_on, width, penalties)
+    a5, i5, p5 = _source(w_run, w_start, nowhere, gp + 1, on, gp, mp, mode_on, width, penalties)
     never = float32(INFEASIBLE)
     for n in range(n_soc):
         i = uintp(n)
