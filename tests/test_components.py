@@ -185,3 +185,33 @@ def test_motor_sizes_are_read_without_the_machines_models_and_agree_with_them():
                             capture_output=True, text=True, check=True).stdout.split()
     assert loaded == ["False", "False"]
 
+
+def test_array_lookups_are_the_compiled_lookups_bit_for_bit():
+    """The NumPy lookups against the compiled ones, called from compiled code as the kernels call them (Numba's
+    inlined functions are not meant to be called from Python)."""
+    from numba import njit
+
+    from hevcore.components.array_lookup import curve, surface
+    from hevcore.components.grid_lookup import interp1, interp2
+
+    @njit
+    def compiled_curve(axis, values, x):
+        out = np.empty(x.size)
+        for n in range(x.size):
+            out[n] = interp1(axis, values, x[n])
+        return out
+
+    @njit
+    def compiled_surface(x_axis, y_axis, table, x, y):
+        out = np.empty(x.size)
+        for n in range(x.size):
+            out[n] = interp2(x_axis, y_axis, table, x[n], y[n])
+        return out
+
+    rng = np.random.default_rng(4)
+    axis, other = np.sort(rng.uniform(0.0, 10.0, 12)), np.sort(rng.uniform(-5.0, 5.0, 9))
+    values, table = rng.normal(size=12), rng.normal(size=(12, 9))
+    x = np.concatenate([rng.uniform(-2.0, 12.0, 200), axis])  # outside the table, inside and on breakpoints
+    y = np.concatenate([rng.uniform(-7.0, 7.0, 200), other, other[:3]])
+    assert curve(axis, values, x).tolist() == compiled_curve(axis, values, x).tolist()
+    assert surface(axis, other, table, x, y).tolist() == compiled_surface(axis, other, table, x, y).tolist()
