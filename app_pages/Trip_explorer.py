@@ -30,9 +30,7 @@ with layout.guarded():
 
     solves.ensure_optimiser()
     with st.spinner("Solving the optimal controller..."):
-        cycles = {d: solves.driven_cycle(trip, d) for d in drivings}
-        solutions = {d: solves.solution(cycles[d], motor_kw, settings) for d in drivings}
-        splits = {d: solves.breakdown(cycles[d], motor_kw, settings) for d in drivings}
+        cycles, solutions, splits = solves.trip_view(trip, motor_kw, drivings, settings)
     if causal:
         with st.spinner(f"Driving the trip with {CONTROLLER_NAMES[controller]}..."):
             rivals = {d: solves.solution(cycles[d], motor_kw, settings, controller) for d in drivings}

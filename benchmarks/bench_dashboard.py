@@ -68,6 +68,9 @@ CONTROL_MAX_S = 1.0
 CONTEXT = ("results_page_first_load_new_browser_s", "new_trip_link_s")
 """Reported beside the targets, for context, without a target of their own."""
 LOG_DIR = e2e.ROOT / "build" / "bench"
+PORT = e2e.free_port()
+"""Every server of a run listens here, one after another: a browser that has visited the app before then finds
+Streamlit's scripts in its cache, which is kept per address and port, as a returning visitor does."""
 README_LAUNCHER = "dashboard.warmup"
 """The servers of the first traces start as the README says, ``python -m dashboard.warmup run app.py``: the
 optimiser's kernels and the dashboard's modules then load from the server's start. (A results page opened the
@@ -92,7 +95,7 @@ def results_page_first_load(open_page, repeat: int, name: str, page_name: str = 
     ``repeat`` fresh servers."""
     times = []
     for i in range(repeat):
-        with e2e.running_server(LOG_DIR / f"{name}-{i}.log") as server:
+        with e2e.running_server(LOG_DIR / f"{name}-{i}.log", port=PORT) as server:
             page = open_page()
             page.goto(server.url + e2e.PAGE_PATHS[page_name])
             e2e.wait_for_plots(page, plots)
@@ -178,7 +181,7 @@ def cold_first_trace(open_page, delay_s: float, name: str) -> float:
     with tempfile.TemporaryDirectory() as empty_cache:
         os.environ["NUMBA_CACHE_DIR"] = empty_cache
         try:
-            with e2e.running_server(LOG_DIR / f"{name}.log", launcher=README_LAUNCHER) as server:
+            with e2e.running_server(LOG_DIR / f"{name}.log", launcher=README_LAUNCHER, port=PORT) as server:
                 time.sleep(max(0.0, server.started_s + delay_s - time.monotonic()))
                 page = open_page()
                 started = time.perf_counter()
@@ -389,7 +392,7 @@ def main(argv: list[str] | None = None) -> int:
                                         for c in trips[1 + args.repeat:1 + 2 * args.repeat]]
             report["how_it_works_minutes"] = [round(c.stats.duration_s / 60, 1) for c in trips[1 + 2 * args.repeat:]]
             report["new_trace_minutes"] = [round(c.stats.duration_s / 60, 1) for c in own[1:]]
-        with e2e.running_server(LOG_DIR / "warm.log") as server:
+        with e2e.running_server(LOG_DIR / "warm.log", port=PORT) as server:
             if not args.controls_only:
                 new_trip_links(browser, server, trips[:1])  # the server's first solve loads the kernels
                 timings["new_trace_s"] = new_traces(returning, server, own)

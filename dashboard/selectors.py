@@ -30,6 +30,14 @@ def default_motor_kw() -> float:
     return default_motor_sizes().default_kw
 
 
+def default_trip_view() -> tuple[DriveCycle, float, list[str]]:
+    """What a trip page shows before anything is chosen: the default driver's first urban trip, the default motor
+    (kW) and both drivings."""
+    trips = trips_of(DEFAULT_GROUP)
+    trip_id = default_trip(trips)
+    return next(c for c in trips if c.id == trip_id), default_motor_kw(), list(DRIVING_NAMES)
+
+
 def _not_from_link(raw: str) -> None:
     return None
 

@@ -7,6 +7,9 @@ unhashed argument.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, NamedTuple
+
 import numpy as np
 import pandas as pd
 import streamlit as st
@@ -15,6 +18,9 @@ from dashboard import warmup
 from dashboard.whatif import HASH, WhatIf
 from hevcore.cycles import DriveCycle
 from hevcore.dp import Solution
+
+if TYPE_CHECKING:  # the analysis loads with the first breakdown, not with this module
+    from hevcore.analysis.saving_by_source import FuelBreakdown
 
 SOLUTION_CACHE_ENTRIES = 256
 """Solutions kept per server process; a 20-minute trace is about 250 kB."""
@@ -71,7 +77,7 @@ def solution(cycle: DriveCycle, motor_kw: float, whatif: WhatIf, controller: str
     return _solution(cycle.digest, float(motor_kw), whatif.for_motor(motor_kw), controller, cycle.speed_mps)
 
 
-def breakdown(cycle: DriveCycle, motor_kw: float, whatif: WhatIf):
+def breakdown(cycle: DriveCycle, motor_kw: float, whatif: WhatIf) -> FuelBreakdown | None:
     """The hybrid's saving over the ICEV on the same trace, split by source (``hevcore.analysis.fuel_by_source``);
     None for the ICEV itself."""
     if not motor_kw:
@@ -79,3 +85,20 @@ def breakdown(cycle: DriveCycle, motor_kw: float, whatif: WhatIf):
     from hevcore.analysis import fuel_by_source
     hybrid = solution(cycle, motor_kw, whatif)
     return fuel_by_source(hybrid, solution(cycle, 0.0, whatif), hybrid.settings)
+
+
+class TripView(NamedTuple):
+    """A trip as the Trip explorer shows it, per driving: the trace driven, the optimum's solution and its saving by
+    source (None for the ICEV)."""
+
+    cycles: dict[str, DriveCycle]
+    solutions: dict[str, Solution]
+    splits: dict[str, FuelBreakdown | None]
+
+
+def trip_view(trip: DriveCycle, motor_kw: float, drivings: Sequence[str], whatif: WhatIf) -> TripView:
+    """The solves of a trip shown with a powertrain (0 = ICEV) and drivings (``hd``, ``av``), through the caches
+    above: each solve is made once per server process."""
+    cycles = {d: driven_cycle(trip, d) for d in drivings}
+    return TripView(cycles, {d: solution(cycles[d], motor_kw, whatif) for d in drivings},
+                    {d: breakdown(cycles[d], motor_kw, whatif) for d in drivings})

@@ -7,8 +7,9 @@ about half the time of one and leave the server free to answer meanwhile (a comp
 would hold its interpreter). ``app.py`` calls ``start()`` on every run (only the first does anything), and
 ``python -m dashboard.warmup run app.py [streamlit options]`` serves the app as ``streamlit run`` does with the
 warm-up started with the server itself, so that not even the first visitor waits for it to begin. A page that
-needs the optimiser asks ``status()`` for what to tell the visitor and ``wait()`` for it to finish. Everything here
-is idempotent and safe from several sessions.
+needs the optimiser asks ``status()`` for what to tell the visitor and ``wait()`` for it to finish. A second thread
+imports the dashboard's modules, reads the shipped results and, once the kernels are ready, solves the trip pages'
+first view into their caches. Everything here is idempotent and safe from several sessions.
 """
 
 from __future__ import annotations
@@ -115,7 +116,8 @@ def _preload() -> None:
     plotly, the results' readers), look for the image exporter's browser and read the shipped results (the study
     table, the sensitivity sweep paired with its base) into the pages' caches, once the server's runtime exists
     (Streamlit's caches then find it): a visitor's first page run then finds all of it done instead of doing it
-    itself, two seconds or more on the machine of benchmarks/."""
+    itself, two seconds or more on the machine of benchmarks/. Then the default view's solves
+    (``_solve_default_view``)."""
     import dashboard
     import hevcore.analysis
     from streamlit import runtime
@@ -138,6 +140,25 @@ def _preload() -> None:
             recommendation.tornado()
     except HevcoreError:
         pass  # the page that needs them says what is missing
+    _solve_default_view()
+
+
+def _solve_default_view() -> None:
+    """Once the kernels are ready, solve what the trip pages show before anything is chosen (the Trip explorer's
+    trip, motor and drivings, the shipped settings) into their caches: the first visitor's trace is then drawn
+    without a solve. Being full-length, they also touch the working memory of a solve first, which a virtual
+    machine may be slow to hand over the first time (on the machine of benchmarks/, the first full UDDS solve of a
+    process took 0.37 s, the next 0.07 s)."""
+    from dashboard import selectors, solves
+    from dashboard.whatif import default_whatif
+
+    if not wait().ready:
+        return  # the pages report why
+    trip, motor_kw, drivings = selectors.default_trip_view()
+    try:
+        solves.trip_view(trip, motor_kw, drivings, default_whatif())
+    except HevcoreError:
+        pass  # the page then solves, and says what failed
 
 
 def start() -> None:

@@ -114,8 +114,8 @@ class Server:
 
 
 @contextmanager
-def running_server(log_path: Path, launcher: str = "streamlit") -> Iterator[Server]:
-    server = Server(log_path, launcher=launcher).start()
+def running_server(log_path: Path, launcher: str = "streamlit", port: int | None = None) -> Iterator[Server]:
+    server = Server(log_path, port=port, launcher=launcher).start()
     try:
         yield server
     finally:

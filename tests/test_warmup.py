@@ -53,3 +53,20 @@ def test_preload_imports_every_module_of_the_dashboard_and_the_analysis():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     found, missing, pandas = done.stdout.split()
     assert int(found) > 30 and missing == "0" and pandas == "True"
+
+
+def test_the_warm_up_solves_the_trip_explorers_first_view(monkeypatch):
+    from tests.test_app_pages import assert_clean, open_page
+
+    import hevcore.control
+
+    warmup._solve_default_view()
+
+    def solve_again(*args, **kwargs):
+        raise AssertionError("the Trip explorer's first view was solved again")
+
+    monkeypatch.setattr(hevcore.control, "solve", solve_again)
+    at = open_page("Trip_explorer")
+    assert_clean(at)
+    assert len(at.get("plotly_chart")) == 1
+    assert at.metric[0].label == "Fuel consumption" and at.metric[0].value.endswith("L/100 km")
