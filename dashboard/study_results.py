@@ -38,7 +38,7 @@ def results(every_controller: bool = False) -> pd.DataFrame:
 
 def result_drivers() -> list[str]:
     """The drivers in the study table, in library order (most urban trips first)."""
-    present = set(results()["driver"])
+    present = set(results()["driver"].unique())
     return [group for group in trip_groups() if group in present]
 
 
@@ -50,7 +50,7 @@ def study_motors() -> list[float]:
 def study_controllers() -> list[str]:
     """The real-time controllers the study table holds besides the optimum (``hevcore.control.CAUSAL`` names, in
     alphabetical order; read from the table, so that a results page does not load the controllers)."""
-    return sorted(set(results(every_controller=True)["controller"]) - {"dp"})
+    return sorted(set(results(every_controller=True)["controller"].unique()) - {"dp"})
 
 
 def of_drivers(drivers: Sequence[str] | None, every_controller: bool = False) -> pd.DataFrame:

@@ -49,7 +49,7 @@ def run(args: argparse.Namespace) -> int:
     choice = ", ".join(f"{driving} {kw:g} kW" for driving, kw in recommended_motor(table).items())
     print(f"  recommended motor ({DEFAULT_RULE.describe()}): {choice}")
     everything = load_results(args.out, controller=None)
-    for controller in sorted(set(everything["controller"]) - {"dp"}):
+    for controller in sorted(set(everything["controller"].unique()) - {"dp"}):
         gap = controller_gap(everything, controller)
         for driving, group in gap.groupby("driving"):
             text = ", ".join(f"{kw:g} kW {value:.1f}" for kw, value in zip(group["motor_kw"], group["gap_pp"]))

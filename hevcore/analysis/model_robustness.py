@@ -68,7 +68,7 @@ def _check(rows: pd.DataFrame, variants: pd.DataFrame) -> None:
     missing = [c for c in VARIANT_COLUMNS if c not in variants.columns]
     if missing:
         raise RecommendationError(f"the variants table lacks the columns {', '.join(missing)}")
-    if "variant" not in rows.columns or BASE not in set(rows["variant"]):
+    if "variant" not in rows.columns or not (rows["variant"] == BASE).any():
         raise RecommendationError(f"the sensitivity rows need a 'variant' column with the unperturbed '{BASE}'")
 
 

@@ -30,7 +30,7 @@ def load_results(path: Path = RESULTS_PATH, controller: str | None = "dp") -> pd
     rows = pd.read_parquet(path)
     if controller is None or "controller" not in rows:
         return rows
-    if controller not in set(rows["controller"]):
+    if controller not in set(rows["controller"].unique()):
         raise ResultsError(f"the results at {path} have no rows driven by {controller!r}")
     keep = (rows["controller"] == controller) | (rows["powertrain"] == "icev")
     return rows[keep].reset_index(drop=True)
