@@ -128,3 +128,21 @@ def test_driver_records_round_trip(tmp_path):
     record = DriverRecord(driver="D1", vehicle="1_2", household="1", trips=3, urban_trips=2)
     write_library(tmp_path, list_cycles(source="epa")[:1], [record], [], {})
     assert read_drivers(tmp_path) == [record]
+
+
+@pytest.mark.parametrize("lost", ["index.csv", "drivers.csv"])
+def test_a_library_missing_a_table_names_it_and_how_to_rebuild(tmp_path, lost):
+    record = DriverRecord(driver="D1", vehicle="1_2", household="1", trips=3, urban_trips=2)
+    write_library(tmp_path, list_cycles(source="epa")[:1], [record], [], {})
+    (tmp_path / lost).unlink()
+    with pytest.raises(CycleError, match=rf"incomplete \(.*{lost} is missing\); run python scripts/build_cycles.py"):
+        load_library(tmp_path)
+
+
+def test_the_drivers_are_listed_without_reading_every_trip(monkeypatch):
+    import hevcore.cycles.library as library
+
+    library.load_library.cache_clear()
+    library._driver_table.cache_clear()
+    monkeypatch.setattr(library, "read_library", lambda directory: pytest.fail("read every trip"))
+    assert drivers()[0] == "D1" and driver_records()[0].driver == "D1"

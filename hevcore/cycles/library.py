@@ -58,11 +58,23 @@ def load_library(directory: Path = LIBRARY_DIR) -> Library:
     """
     try:
         cycles = tuple(read_library(directory))
-        drivers = tuple(read_drivers(directory))
     except FileNotFoundError as exc:
-        raise CycleError(f"the cycle library is incomplete ({exc.filename} is missing); "
-                         "run python scripts/build_cycles.py") from exc
-    return Library(cycles=cycles, by_id={cycle.id: cycle for cycle in cycles}, drivers=drivers)
+        raise _incomplete(exc) from exc
+    return Library(cycles=cycles, by_id={cycle.id: cycle for cycle in cycles}, drivers=_driver_table(directory))
+
+
+@functools.cache
+def _driver_table(directory: Path = LIBRARY_DIR) -> tuple[DriverRecord, ...]:
+    """The driver table alone: the results pages list the drivers without reading every trip."""
+    try:
+        return tuple(read_drivers(directory))
+    except FileNotFoundError as exc:
+        raise _incomplete(exc) from exc
+
+
+def _incomplete(exc: FileNotFoundError) -> CycleError:
+    return CycleError(f"the cycle library is incomplete ({exc.filename} is missing); "
+                      "run python scripts/build_cycles.py")
 
 
 def _choices(kind: str, value: str, known: list[str]) -> CycleError:
@@ -97,12 +109,12 @@ def get_cycle(cycle_id: str) -> DriveCycle:
 
 def drivers() -> list[str]:
     """The drivers' labels, ``D1`` (most urban trips) first."""
-    return [record.driver for record in load_library().drivers]
+    return [record.driver for record in _driver_table()]
 
 
 def driver_records() -> list[DriverRecord]:
     """Each driver's vehicle, household and trip counts, D1 first."""
-    return list(load_library().drivers)
+    return list(_driver_table())
 
 
 def list_cycles(*, driver: str | None = None, urban: bool | None = None,
