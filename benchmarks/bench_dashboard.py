@@ -335,8 +335,9 @@ def _controls(page, name: str, upload_path: Path) -> list[tuple[str, object, int
     raise ValueError(name)
 
 
-def control_changes(browser, server, folder: Path, repeat: int) -> dict[str, list[float]]:
-    """Per page, seconds of each cached control change (each change made once uncounted, then ``repeat`` times)."""
+def control_changes(browser, server, folder: Path, repeat: int) -> dict[str, list[tuple[str, float]]]:
+    """Per page, each cached control change's name and seconds (each change made once uncounted, then ``repeat``
+    times)."""
     upload_path = folder / "udds.csv"
     upload_path.write_text(export_csv(get_cycle("udds")))
     timings = {}
@@ -349,7 +350,7 @@ def control_changes(browser, server, folder: Path, repeat: int) -> dict[str, lis
             e2e.rerun(page, action, plots, timeout_ms=180_000)
         times = []
         for _ in range(repeat):
-            times += [e2e.rerun(page, action, plots) for _, action, plots in controls]
+            times += [(what, e2e.rerun(page, action, plots)) for what, action, plots in controls]
         assert not e2e.problems(page), (name, e2e.problems(page))
         timings[name] = times
         page.close()
@@ -411,9 +412,13 @@ def main(argv: list[str] | None = None) -> int:
                         "target": TARGETS_S.get(name), "runs": [round(v, 3) for v in values]}
         if name in TARGETS_S and median > TARGETS_S[name]:
             failed.append(name)
-    report["control_change_s"] = {page: {"median": round(statistics.median(v), 3), "max": round(max(v), 3),
-                                         "changes": len(v)} for page, v in controls.items()}
-    slowest = max(max(v) for v in controls.values())
+    report["control_change_s"] = {}
+    for page, changes in controls.items():
+        seconds = [t for _, t in changes]
+        worst = max(changes, key=lambda change: change[1])
+        report["control_change_s"][page] = {"median": round(statistics.median(seconds), 3),
+                                            "max": round(worst[1], 3), "slowest": worst[0], "changes": len(changes)}
+    slowest = max(r["max"] for r in report["control_change_s"].values())
     report["control_change_max_s"] = {"max": round(slowest, 3), "target": CONTROL_MAX_S}
     if slowest > CONTROL_MAX_S:
         failed.append("control_change_max_s")
@@ -427,8 +432,8 @@ def main(argv: list[str] | None = None) -> int:
             target = f"target {r['target']:g} s, {'MISSED' if name in failed else 'ok'}" if r["target"] else "context"
             print(f"{name:40s} median {r['median']:6.2f} s  (min {r['min']:.2f}, max {r['max']:.2f}; {target})")
         for page, r in report["control_change_s"].items():
-            print(f"control change, {page:24s} median {r['median']:6.2f} s  (max {r['max']:.2f}; "
-                  f"{r['changes']} changes)")
+            print(f"control change, {page:24s} median {r['median']:6.2f} s  (max {r['max']:.2f}, "
+                  f"{r['slowest']}; {r['changes']} changes)")
         verdict = "MISSED" if "control_change_max_s" in failed else "ok"
         print(f"{'control change, slowest of all':40s} max    {slowest:6.2f} s  (target {CONTROL_MAX_S:g} s, "
               f"{verdict})")
