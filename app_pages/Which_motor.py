@@ -226,14 +226,12 @@ with layout.guarded():
         with layout.guarded():  # a fragment's own rerun is not inside the page's guard
             economics_view()
 
-    # An economic input reruns the economics alone, unless the page's own answer is the npv rule's.
+    # An economic input reruns the economics alone, unless the page's own answer is the npv rule's; then they come
+    # first, else last, so that the answer and its figures above reach the browser before the economics are done.
     economics = money = None
-    with money_box:
-        if rule_name == "npv":
+    if rule_name == "npv":
+        with money_box:
             economics, money = economics_view()
-        else:
-            economics_fragment()
-    choices.finish()
     rule = compute.rule(rule_name, economics)
 
     answer = money if rule.kind == "npv" else compute.recommendation(rule, driver, resamples, seed)
@@ -296,3 +294,8 @@ with layout.guarded():
                 changes_table(rules, "changes")
             except HevcoreError as exc:
                 st.warning(f"The sensitivity results cannot be read: {layout.sentence(str(exc))}")
+
+    if rule_name != "npv":
+        with money_box:
+            economics_fragment()
+    choices.finish()
