@@ -109,13 +109,21 @@ def compare_sweep(gap: pd.DataFrame, recommended: Mapping[str, Mapping[str, floa
     name = CONTROLLER_NAMES[controller]
     recommended_numbers(gap, recommended, controller, drivings, reasons)
     shown = gap[gap["driving"].isin(drivings)]
-    chart(controller_saving_figure(shown, recommended, controller, drivings),
-          file_stem("saving_by_controller", what, controller), shown, key=f"{key}_saving")
+    saving_figure, gap_figure = _sweep_figures(shown, recommended, controller, tuple(drivings))
+    chart(saving_figure, file_stem("saving_by_controller", what, controller), shown, key=f"{key}_saving")
     st.caption(f"Both on SoC-corrected fuel. A star marks the motor each controller recommends under the same rule "
                f"as above. {CORRECTION}")
-    chart(controller_gap_figure(shown, controller, drivings), file_stem("controller_gap", what, controller),
-          shown, key=f"{key}_gap")
+    chart(gap_figure, file_stem("controller_gap", what, controller), shown, key=f"{key}_gap")
     st.caption(f"The controller gap: how many percentage points of the optimum's saving {name} misses by deciding "
                "from the trip so far rather than knowing all of it. A gap below zero means the real-time controller "
                "did better on SoC-corrected fuel: the optimum also avoids gear shifts (α) that cost no fuel, and with "
                "the smallest motors its SoC grid is coarse for a few trips (docs/controllers.md).")
+
+
+@st.cache_resource(show_spinner=False, max_entries=64)
+def _sweep_figures(shown: pd.DataFrame, recommended: Mapping[str, Mapping[str, float | None]], controller: str,
+                   drivings: tuple[str, ...]):
+    """``compare_sweep``'s two figures, built once per table shown (the pages rerun it on every change of theirs,
+    and plotly's checks cost tens of milliseconds a figure); shared between sessions, read only."""
+    return (controller_saving_figure(shown, recommended, controller, drivings),
+            controller_gap_figure(shown, controller, drivings))
