@@ -21,6 +21,24 @@ with layout.guarded():
     from dashboard.whatif import default_whatif
     from hevcore.units import RPM_PER_RADPS
 
+    # The figures are built once per view and shared, read only: a change of trip, motor or driving redraws the
+    # two maps it changes, and plotly's checks would otherwise rebuild all four (a tenth of a second a run).
+    @st.cache_resource(show_spinner=False, max_entries=32)
+    def engine_chart(digest: str, motor_kw: float, drivings: tuple[str, ...], label: str, _points):
+        return engine_map_figure(maps.engine_map(), _points, label)
+
+    @st.cache_resource(show_spinner=False, max_entries=32)
+    def motor_chart(map_kw: float, digest: str, motor_kw: float, drivings: tuple[str, ...], label: str, _points):
+        return motor_map_figure(maps.machine_map(map_kw), maps.machine_curves(), _points, label)
+
+    @st.cache_resource(show_spinner=False, max_entries=8)
+    def battery_chart(energy_kwh: float, window: tuple[float, float]):
+        return battery_figure(maps.battery_curves(energy_kwh), window)
+
+    @st.cache_resource(show_spinner=False, max_entries=1)
+    def converter_chart():
+        return converter_figure(maps.converter_curves())
+
     curves = maps.machine_curves()
     choices = Choices((*selectors.TRIP_PARAMS, "motor", "driving"))
     with layout.choices_box():
@@ -36,10 +54,10 @@ with layout.guarded():
     label = f"{powertrain_name(motor_kw)}, {trip.name}"
 
     st.subheader(f"Engine: brake-specific fuel consumption, with the operating points of {powertrain_name(motor_kw)}")
-    engine = maps.engine_map()
     points = {d: (t.loc[t["engine_on"], "engine_speed_radps"].to_numpy(),
                   t.loc[t["engine_on"], "engine_torque_nm"].to_numpy()) for d, t in traces.items()}
-    chart(engine_map_figure(engine, points, label), file_stem("engine_map", trip.id, powertrain_name(motor_kw)),
+    chart(engine_chart(trip.digest, motor_kw, tuple(drivings), label, points),
+          file_stem("engine_map", trip.id, powertrain_name(motor_kw)),
           lambda: pd.concat([t.loc[t["engine_on"], ["time_s", "engine_speed_radps", "engine_torque_nm"]]
                              .assign(driving=d) for d, t in traces.items()], ignore_index=True), key="engine_map")
     st.caption("The map is light where the engine burns least per kWh. Operating points are the seconds the engine "
@@ -55,7 +73,8 @@ with layout.guarded():
                         for d, t in working.items()}
     else:
         st.caption(f"The ICEV has no motor; the map shows the {map_kw:g} kW machine without operating points.")
-    chart(motor_map_figure(machine, curves, motor_points, label), file_stem("motor_map", f"{map_kw:g}kW", trip.id),
+    chart(motor_chart(map_kw, trip.digest, motor_kw, tuple(drivings), label, motor_points),
+          file_stem("motor_map", f"{map_kw:g}kW", trip.id),
           lambda: pd.DataFrame([{"motor": motor_label(c.motor_kw), "machine": c.name,
                                  "speed_rpm": w * RPM_PER_RADPS, "torque_nm": t}
                                 for c in curves for w, t in zip(c.speed_radps, c.torque_nm)]), key="motor_map")
@@ -81,7 +100,7 @@ with layout.guarded():
     with left:
         st.subheader("Battery")
         battery = maps.battery_curves(settings.battery_kwh)
-        chart(battery_figure(battery, (settings.soc_min, settings.soc_max)), file_stem("battery"),
+        chart(battery_chart(settings.battery_kwh, (settings.soc_min, settings.soc_max)), file_stem("battery"),
               pd.DataFrame({"soc": battery.soc, "ocv_v": battery.ocv_v, "discharge_ohm": battery.discharge_ohm,
                             "charge_ohm": battery.charge_ohm}), key="battery_curves")
         st.caption(f"{battery.energy_kwh:g} kWh, {battery.capacity_ah:.2f} A h; the shaded band is the SoC window "
@@ -89,6 +108,6 @@ with layout.guarded():
     with right:
         st.subheader("Torque converter")
         converter = maps.converter_curves()
-        chart(converter_figure(converter), file_stem("torque_converter"),
+        chart(converter_chart(), file_stem("torque_converter"),
               pd.DataFrame({"speed_ratio": converter.speed_ratio, "torque_ratio": converter.torque_ratio,
                             "k_factor_rpm_per_sqrt_nm": converter.k_factor_rpm}), key="converter_curves")
