@@ -1,5 +1,6 @@
 """Iso-line labels of the component maps: on their lines, apart from each other, and never where the map is
-undefined; the maps' figures label their lines with these and not with plotly.js's own labels."""
+undefined; the maps' figures label their lines with these and not with plotly.js's own labels. The battery
+figure's logarithmic axis is labelled with whole numbers."""
 
 from __future__ import annotations
 
@@ -44,3 +45,17 @@ def test_the_component_maps_are_labelled_by_annotations_on_their_lines():
     assert contour.type == "contour" and not contour.contours.showlabels
     texts = [a.text for a in fig.layout.annotations]
     assert len(texts) >= len(BSFC_LEVELS) // 2 and set(texts) <= {f"{level:g}" for level in BSFC_LEVELS}
+
+
+def test_the_battery_resistance_axis_is_labelled_in_whole_milliohms_around_its_data():
+    from dashboard.figures.components import battery_figure
+    from hevcore.analysis.component_maps import battery_curves
+
+    battery = battery_curves(1.2)
+    axis = battery_figure(battery, (0.4, 0.8)).layout.yaxis2
+    data = np.concatenate([battery.discharge_ohm, battery.charge_ohm]) * 1000
+    ticks = np.asarray(axis.tickvals)
+    assert axis.type == "log" and np.all(ticks == np.round(ticks))
+    assert ticks.min() <= data.min() and ticks.max() >= data.max()
+    inside = ticks[(ticks >= data.min()) & (ticks <= data.max())]
+    assert len(inside) >= 3 and set(inside.astype(int) // 10 ** np.floor(np.log10(inside)).astype(int)) <= {1, 2, 3, 5}

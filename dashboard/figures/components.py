@@ -110,8 +110,17 @@ def battery_figure(battery: BatteryCurves, window: tuple[float, float]) -> go.Fi
                       line_width=0, row=1, col=col)
         fig.update_xaxes(title_text=AXIS["soc"], row=1, col=col)
     fig.update_yaxes(title_text=AXIS["voltage"], row=1, col=1)
-    fig.update_yaxes(title_text=AXIS["resistance"], type="log", row=1, col=2)
+    resistance_mohm = np.concatenate([battery.discharge_ohm, battery.charge_ohm]) * 1000
+    fig.update_yaxes(title_text=AXIS["resistance"], type="log", row=1, col=2,
+                     tickvals=_log_ticks(float(resistance_mohm.min()), float(resistance_mohm.max())))
     return finish(fig, 400, top=70)
+
+
+def _log_ticks(low: float, high: float) -> list[float]:
+    """1, 2, 3 and 5 times the powers of ten from below ``low`` to above ``high`` (> 0): whole numbers on a log axis,
+    where plotly's own ticks would label 300 to 900 as the digits 3 to 9."""
+    return [m * 10.0 ** e for e in range(int(np.floor(np.log10(low))), int(np.ceil(np.log10(high))) + 1)
+            for m in (1, 2, 3, 5) if low / 2 <= m * 10.0 ** e <= high * 2]
 
 
 def converter_figure(converter: ConverterCurves) -> go.Figure:
