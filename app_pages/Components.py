@@ -21,8 +21,8 @@ with layout.guarded():
     from dashboard.whatif import default_whatif
     from hevcore.units import RPM_PER_RADPS
 
-    # The figures are built once per view and shared, read only: a change of trip, motor or driving redraws the
-    # two maps it changes, and plotly's checks would otherwise rebuild all four (a tenth of a second a run).
+    # The figures are built once per view and shared, read only: a change of trip, motor or driving rebuilds only
+    # the two maps it changes, where plotly's checks would rebuild all four (tens of milliseconds each).
     @st.cache_resource(show_spinner=False, max_entries=32)
     def engine_chart(digest: str, motor_kw: float, drivings: tuple[str, ...], label: str, _points):
         return engine_map_figure(maps.engine_map(), _points, label)
