@@ -14,9 +14,8 @@ with layout.guarded():
 
     from dashboard import selectors, solves, whatif
     from dashboard.choices import Choices
-    from dashboard.controller_views import compare_on_trip
+    from dashboard.controller_views import compare_on_trip, trace_chart
     from dashboard.export import chart, file_stem
-    from dashboard.figures.trip import trace_figure
     from dashboard.style import CONTROLLER_NAMES, DRIVING_NAMES, powertrain_name
     from hevcore.analysis import relative_saving_pct
 
@@ -63,8 +62,8 @@ with layout.guarded():
     shown = {("dp", d): s for d, s in solutions.items()} | ({(controller, d): s for d, s in rivals.items()}
                                                             if causal else {})
     stem = file_stem("trace", trip.id, powertrain_name(motor_kw), "-".join(drivings), controller if causal else "")
-    chart(trace_figure({d: s.trace for d, s in solutions.items()}, motor_kw,
-                       {d: s.trace for d, s in rivals.items()} if causal else None, controller), stem,
+    chart(trace_chart(trip.digest, settings, motor_kw, tuple(drivings), controller, solutions,
+                      rivals if causal else {}), stem,
           lambda: pd.concat([s.trace.assign(driving=d, controller=c) for (c, d), s in shown.items()],
                             ignore_index=True), key="trace_figure")
     st.caption("The CSV's columns are SI: s, m/s, N m, rad/s, W, g/s; `soc` is a fraction. The sweep over every "

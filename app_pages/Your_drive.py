@@ -17,18 +17,18 @@ with layout.guarded():
 
     from dashboard import selectors, solves, uploads, whatif
     from dashboard.choices import Choices
-    from dashboard.controller_views import compare_on_trip, compare_sweep
+    from dashboard.controller_views import compare_on_trip, compare_sweep, trace_chart
     from dashboard.export import chart, file_stem
     from dashboard.figures.study import bsfc_figure, source_split_figure
-    from dashboard.figures.trip import speed_gap_figure, trace_figure, trip_sweep_figure
+    from dashboard.figures.trip import speed_gap_figure, trip_sweep_figure
     from dashboard.style import CONTROLLER_NAMES, DRIVING_NAMES, powertrain_name
     from hevcore.analysis import (DEFAULT_RULE, average_bsfc, combined_saving, controller_gap, recommend_for_trip,
                                   source_split)
     from hevcore.cycles import export_csv, get_cycle
     from hevcore.errors import CycleError
 
-    # What a log shows that only the what-ifs change (its twin, the sweep's figures, the recommendation) and each
-    # trace shown, built once and shared, read only: plotly's checks made the figures most of a rerun's time.
+    # What a log shows that only the what-ifs change (its twin, the sweep's figures, the recommendation), built
+    # once and shared, read only: plotly's checks made the figures most of a rerun's time.
     @st.cache_resource(show_spinner=False, max_entries=8)
     def twin_view(digest: str, _cycle, _twin):
         return speed_gap_figure(_cycle.speed_mps, _twin.cycle.speed_mps, _twin.lead.speed_mps, _twin.gap_m,
@@ -45,11 +45,6 @@ with layout.guarded():
     def controller_view(digest: str, settings: whatif.WhatIf, controller: str, _rows: pd.DataFrame):
         return {who: recommend_for_trip(_rows, who) for who in ("dp", controller)}, controller_gap(_rows, controller)
 
-    @st.cache_resource(show_spinner=False, max_entries=32, hash_funcs=whatif.HASH)
-    def trace_view(digest: str, settings: whatif.WhatIf, motor_kw: float, drivings: tuple[str, ...],
-                   controller: str, _optimum: dict, _rivals: dict):
-        return trace_figure({d: s.trace for d, s in _optimum.items()}, motor_kw,
-                            {d: s.trace for d, s in _rivals.items()} or None, controller)
 
     choices = Choices(("motor", "driving", "controller", *whatif.PARAMS))
     with layout.choices_box():
@@ -160,7 +155,7 @@ with layout.guarded():
     if causal:
         compare_on_trip(optimum, rivals, controller, motor_kw)
     shown = {("dp", d): s for d, s in optimum.items()} | {(controller, d): s for d, s in rivals.items()}
-    chart(trace_view(cycle.digest, settings, motor_kw, tuple(drivings), controller, optimum, rivals),
+    chart(trace_chart(cycle.digest, settings, motor_kw, tuple(drivings), controller, optimum, rivals),
           file_stem("trace", cycle.id, powertrain_name(motor_kw), controller if causal else ""),
           lambda: pd.concat([s.trace.assign(driving=d, controller=c) for (c, d), s in shown.items()],
                             ignore_index=True), key="upload_trace")

@@ -1,6 +1,6 @@
 """The optimum beside a real-time controller, as the Trip explorer, Motor sizing and Your drive pages show it: one
-trip's totals under both, and over a set of trips (or one uploaded trip) the saving against motor size under each
-with the motor each recommends and the controller gap. The numbers come from hevcore (``Solution.totals``,
+trip's totals and trace under both, and over a set of trips (or one uploaded trip) the saving against motor size
+under each with the motor each recommends and the controller gap. The numbers come from hevcore (``Solution.totals``,
 ``hevcore.analysis.controller_gap``, ``corrected_savings``); this module only lays them out."""
 
 from __future__ import annotations
@@ -14,7 +14,9 @@ import streamlit as st
 from dashboard import layout
 from dashboard.export import chart, file_stem
 from dashboard.figures.controllers import controller_gap_figure, controller_saving_figure
+from dashboard.figures.trip import trace_figure
 from dashboard.style import CONTROLLER_NAMES, DRIVING_NAMES, motor_label
+from dashboard.whatif import HASH, WhatIf
 from hevcore.analysis import relative_saving_pct
 from hevcore.units import PERCENT
 
@@ -71,6 +73,17 @@ def compare_on_trip(optimum: Mapping[str, Solution], rivals: Mapping[str, Soluti
     st.dataframe(table, hide_index=True, key="controller_totals", column_config=TOTALS_COLUMNS)
     st.caption(f"{CORRECTION} The trace below draws {name} dotted (human driver) and dash-dotted (automated car) "
                "over the optimum's lines." + ("" if motor_kw else " In the ICEV a controller only chooses gears."))
+
+
+@st.cache_resource(show_spinner=False, max_entries=32, hash_funcs=HASH)
+def trace_chart(digest: str, whatif: WhatIf, motor_kw: float, drivings: tuple[str, ...], controller: str,
+                _optimum: Mapping[str, Solution], _rivals: Mapping[str, Solution]):
+    """A trip's trace figure (``dashboard.figures.trip.trace_figure``): the optimum's solutions per driving and,
+    when ``controller`` is a real-time one, its solutions (``_rivals``) beside them; built once per trace (its
+    digest), settings, motor, drivings and controller and shared, read only: plotly's checks cost more than the rest
+    of a cached rerun."""
+    return trace_figure({d: s.trace for d, s in _optimum.items()}, motor_kw,
+                        {d: s.trace for d, s in _rivals.items()} or None, controller)
 
 
 def recommended_numbers(gap: pd.DataFrame, recommended: Mapping[str, Mapping[str, float | None]], controller: str,
