@@ -64,7 +64,7 @@ def load_library(directory: Path = LIBRARY_DIR) -> Library:
 
 
 @functools.cache
-def _driver_table(directory: Path = LIBRARY_DIR) -> tuple[DriverRecord, ...]:
+def _driver_table(directory: Path) -> tuple[DriverRecord, ...]:
     """The driver table alone: the results pages list the drivers without reading every trip."""
     try:
         return tuple(read_drivers(directory))
@@ -109,12 +109,12 @@ def get_cycle(cycle_id: str) -> DriveCycle:
 
 def drivers() -> list[str]:
     """The drivers' labels, ``D1`` (most urban trips) first."""
-    return [record.driver for record in _driver_table()]
+    return [record.driver for record in _driver_table(LIBRARY_DIR)]
 
 
 def driver_records() -> list[DriverRecord]:
     """Each driver's vehicle, household and trip counts, D1 first."""
-    return list(_driver_table())
+    return list(_driver_table(LIBRARY_DIR))
 
 
 def list_cycles(*, driver: str | None = None, urban: bool | None = None,
