@@ -4,6 +4,7 @@ exactly the variants that move the answer."""
 
 from __future__ import annotations
 
+import numpy as np
 import pandas as pd
 import pytest
 
@@ -126,3 +127,26 @@ def test_a_battery_grid_is_read_at_the_bases_battery(sensitivity):
     pd.testing.assert_frame_equal(tornado(variant_pairs(grid, variants)), tornado(variant_pairs(rows, variants)))
     table = recommendation_changes(variant_pairs(grid, variants), [NetPresentValue(load_economics())])
     assert set(table["base_motor_kw"]) <= {5.0, 12.0, 40.0}
+
+
+def test_a_controller_grid_is_read_at_the_bases_controller(sensitivity):
+    # The variants' hybrids also under A-ECMS, saving 5 points less: read at the base's optimum the answer is as
+    # before, read at A-ECMS every variant's hybrids come from those rows (the base has only the optimum's).
+    rows, variants = sensitivity
+    hybrids = rows[(rows["powertrain"] == "hev") & (rows["variant"] != "base")]
+    grid = pd.concat([rows, hybrids.assign(controller="aecms", dfc_h_pct=hybrids["dfc_h_pct"] - 5.0)],
+                     ignore_index=True)
+    pd.testing.assert_frame_equal(tornado(variant_pairs(grid, variants)), tornado(variant_pairs(rows, variants)))
+    moved = tornado(variant_pairs(grid, variants, controller="aecms")).set_index(["variant", "driving"])
+    before = tornado(variant_pairs(rows, variants)).set_index(["variant", "driving"])
+    assert np.allclose(moved["mean_saving_pct"], before["mean_saving_pct"] - 5.0)
+    assert np.allclose(moved["base_pct"], before["base_pct"])
+
+
+def test_a_variant_without_hybrids_at_the_bases_battery_is_named(sensitivity):
+    # The fuel cut-off variant's hybrids at two other batteries: none at the base's 1.2 kWh to read.
+    rows, variants = sensitivity
+    theirs = (rows["variant"] == "fuel-cut") & (rows["powertrain"] == "hev")
+    moved = rows.assign(battery_kwh=rows["battery_kwh"].mask(theirs, np.where(rows["motor_kw"] > 10.0, 2.4, 3.6)))
+    with pytest.raises(RecommendationError, match="variant 'fuel-cut' has no hybrids at the base's battery"):
+        variant_pairs(moved, variants)

@@ -20,7 +20,7 @@ from hevcore.analysis.decision_rules import (
 )
 from hevcore.analysis.economics import Economics
 from hevcore.analysis.recommendation import decision_curve, recommend, recommendations_by_driver, recommended_motor
-from hevcore.analysis.trip_savings import trip_savings
+from hevcore.analysis.trip_savings import result_columns, trip_savings
 from hevcore.errors import RecommendationError
 
 MOTORS = (5.0, 8.0, 12.0, 20.0, 30.0, 40.0)
@@ -184,6 +184,21 @@ def test_incomplete_trips_are_left_out_of_every_motor_and_driving(make_results):
     savings = trip_savings(table)
     assert list(savings.cycles) == ["trip-000", "trip-001"]
     assert savings.means("hd", savings.cohort()).saving_pct.tolist() == [25.0, 35.0]
+
+
+def test_a_subset_of_rows_pairs_as_the_table_of_those_rows(make_results):
+    # Paired by index from the whole table's columns, as a sensitivity sweep's variants are, or from the rows alone.
+    table = make_results({"hd": [[30.0, 40.0], [20.0, 30.0], [10.0, 60.0]], "av": [[31.0, 41.0], [21.0, 31.0],
+                                                                                   [11.0, 61.0]]},
+                         (5.0, 40.0), ["D1", "D2", "D2"])
+    table.loc[(table["cycle"] == "trip-001") & (table["motor_kw"] == 5.0), "status"] = "infeasible"
+    rows = np.flatnonzero((table["cycle"] != "trip-000").to_numpy())
+    paired, alone = result_columns(table).savings(rows), trip_savings(table.iloc[rows])
+    assert list(paired.cycles) == list(alone.cycles) == ["trip-002"] and list(paired.drivers) == ["D2"]
+    for driving in ("hd", "av"):
+        assert paired.saving_pct[driving].tolist() == alone.saving_pct[driving].tolist()
+        assert paired.fuel_saved_l_per_100km[driving].tolist() == alone.fuel_saved_l_per_100km[driving].tolist()
+        assert paired.distance_km[driving].tolist() == alone.distance_km[driving].tolist()
 
 
 @pytest.mark.parametrize("which", ["interleaved", "shipped"])

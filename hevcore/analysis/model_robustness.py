@@ -17,10 +17,11 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path
 
+import numpy as np
 import pandas as pd
 
 from hevcore.analysis.decision_rules import DecisionRule, NetPresentValue
-from hevcore.analysis.trip_savings import TripSavings, trip_savings
+from hevcore.analysis.trip_savings import ResultColumns, TripSavings, result_columns
 from hevcore.components.motor_sizes import default_motor_sizes
 from hevcore.errors import HevcoreError, RecommendationError
 from hevcore.paths import SENSITIVITY_DIR
@@ -84,31 +85,45 @@ def _reference(rows: pd.DataFrame, column: str):
     return values[0]
 
 
-def _at(group: pd.DataFrame, column: str, value) -> pd.DataFrame:
-    """A variant's hybrids at one value of a grid column, and its baseline cars at that value where they have it
-    (else all of them: one baseline car serves every battery)."""
-    hybrid = group["powertrain"] == "hev"
-    matches = group[column] == value
-    icev = ~hybrid & matches if (~hybrid & matches).any() else ~hybrid
-    return group[(hybrid & matches) | icev]
-
-
 def _variant_rows(rows: pd.DataFrame, battery_kwh: float | None,
-                  controller: str | None) -> dict[str, tuple[pd.DataFrame, float | None]]:
-    """Per variant its rows at the base's (or the given) battery and controller, and its hybrids' battery."""
+                  controller: str | None) -> tuple[np.ndarray, list[str], np.ndarray, dict[str, float | None]]:
+    """Each row's variant (an index into the variant names, in order of appearance), the names, which rows count
+    and each variant's hybrids' battery (kWh, None without the column).
+
+    A variant whose hybrids were solved at several batteries or controllers counts its hybrids at the base's (or
+    the given) one, and its baseline cars at that value where they have it (else all of them: one baseline car
+    serves every battery).
+    """
     given = {"battery_kwh": battery_kwh, "controller": controller}
     chosen = {column: _reference(rows, column) if value is None else value for column, value in given.items()}
-    found = {}
-    for variant, group in rows.groupby("variant", sort=False):
-        for column, value in chosen.items():
-            if value is not None and group.loc[group["powertrain"] == "hev", column].nunique() > 1:
-                group = _at(group, column, value)
-        hybrids = group[group["powertrain"] == "hev"]
-        if hybrids.empty:
-            raise RecommendationError(f"variant {variant!r} has no hybrids at the base's battery and controller")
-        battery = float(hybrids["battery_kwh"].iloc[0]) if "battery_kwh" in group.columns else None
-        found[str(variant)] = (group, battery)
-    return found
+    variant_of, names = pd.factorize(rows["variant"])
+    names = [str(name) for name in names]
+    hybrid = (rows["powertrain"] == "hev").to_numpy()
+    counts = variant_of >= 0  # rows without a variant belong to none
+
+    def per_variant(mask: np.ndarray) -> np.ndarray:
+        return np.bincount(variant_of[mask], minlength=len(names)) > 0
+
+    for column, value in chosen.items():
+        if value is None or column not in rows.columns:
+            continue
+        here = hybrid & counts
+        several = rows.loc[here, column].groupby(variant_of[here]).nunique().reindex(range(len(names)),
+                                                                                     fill_value=0) > 1
+        matches = (rows[column] == value).to_numpy(dtype=bool, na_value=False)
+        icev_matches = per_variant(~hybrid & matches & counts)
+        at_value = (hybrid & matches) | (~hybrid & (matches | ~icev_matches[variant_of]))
+        counts &= ~several.to_numpy()[variant_of] | at_value
+    has_hybrids = per_variant(hybrid & counts)
+    if not has_hybrids.all():
+        variant = names[int(np.argmin(has_hybrids))]
+        raise RecommendationError(f"variant {variant!r} has no hybrids at the base's battery and controller")
+    batteries: dict[str, float | None] = dict.fromkeys(names)
+    if "battery_kwh" in rows.columns:
+        first = np.unique(variant_of[hybrid & counts], return_index=True)[1]
+        values = rows["battery_kwh"].to_numpy(dtype=float)[np.flatnonzero(hybrid & counts)[first]]
+        batteries = {name: float(value) for name, value in zip(names, values)}
+    return variant_of, names, counts, batteries
 
 
 def variant_pairs(rows: pd.DataFrame, variants: pd.DataFrame, battery_kwh: float | None = None,
@@ -118,32 +133,44 @@ def variant_pairs(rows: pd.DataFrame, variants: pd.DataFrame, battery_kwh: float
     A variant swept over several battery sizes or controllers is read at the base's (or the given) one.
     """
     _check(rows, variants)
-    cases = _variant_rows(rows, battery_kwh, controller)
-    base_rows, base_battery = cases[BASE]
-    base = trip_savings(base_rows)
-    base_trips = set(base.cycles)
-    # Most variants solve every trip the base does: their pair then reuses the base's arrays and their own.
-    base_on: dict[frozenset, TripSavings] = {frozenset(base_trips): base}
-    listed = variants.drop_duplicates("variant").set_index("variant")
+    variant_of, names, counts, batteries = _variant_rows(rows, battery_kwh, controller)
+    # The table's columns are read once and every variant paired from its rows by index: some sixty variants
+    # paired through pandas each took most of the Which motor? page's first draw.
+    table = result_columns(rows)
+    order = np.argsort(variant_of, kind="stable")
+    order = order[counts[order]]
+    bounds = np.searchsorted(variant_of[order], np.arange(len(names) + 1))
+    own_rows = {name: order[bounds[i]:bounds[i + 1]] for i, name in enumerate(names)}  # each in the table's order
+    base_rows = own_rows[BASE]
+    base = table.savings(base_rows)
+    base_trips = frozenset(base.cycles)
+    # Most variants solve every trip the base does: their pair then reuses the base's arrays.
+    base_on: dict[frozenset, TripSavings] = {base_trips: base}
+    listed = variants.drop_duplicates("variant").set_index("variant")[list(VARIANT_COLUMNS[1:])].to_dict("index")
     pairs = []
-    for variant, (group, battery) in cases.items():
+    for variant in names:
         if variant == BASE:
             continue
-        if variant not in listed.index:
+        if variant not in listed:
             raise RecommendationError(f"variant {variant!r} of the sensitivity rows is not in the variants table")
-        info = {"variant": variant, **{c: listed.loc[variant, c] for c in VARIANT_COLUMNS[1:]}}
+        info = {"variant": variant, **listed[variant]}
         if not isinstance(info["parameter"], str) or not info["parameter"]:
             info["parameter"] = variant
-        own = trip_savings(group)
-        common = frozenset(base_trips & set(own.cycles))
+        own = table.savings(own_rows[variant])
+        common = base_trips & frozenset(own.cycles)
         if not common:
             raise RecommendationError(f"variant {variant!r} and the base have no trip solved by both")
         if common not in base_on:
-            base_on[common] = trip_savings(base_rows[base_rows["cycle"].isin(common)])
-        if common != set(own.cycles):
-            own = trip_savings(group[group["cycle"].isin(common)])
-        pairs.append(VariantPair(info, base_on[common], own, base_battery, battery))
+            base_on[common] = table.savings(_on_trips(table, base_rows, common))
+        if common != frozenset(own.cycles):
+            own = table.savings(_on_trips(table, own_rows[variant], common))
+        pairs.append(VariantPair(info, base_on[common], own, batteries[BASE], batteries[variant]))
     return pairs
+
+
+def _on_trips(table: ResultColumns, rows: np.ndarray, trips: frozenset) -> np.ndarray:
+    """Those of ``rows`` (indices into ``table``) on ``trips`` (names)."""
+    return rows[np.isin(table.cycles[table.cycle_of[rows]], list(trips))]
 
 
 def _mean_at(savings: TripSavings, driving: str, motor_kw: float) -> float:

@@ -8,6 +8,7 @@ same trips and human against automated is a paired comparison (their twins share
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 import pandas as pd
@@ -126,30 +127,77 @@ def _driver_key(name: str) -> tuple:
     return (0, int(digits), name) if name[:1] == "D" and digits.isdigit() else (1, 0, name)
 
 
-def trip_savings(results: pd.DataFrame) -> TripSavings:
-    """The paired arrays of a study table (``hevcore.analysis.load_results`` or a sweep's rows).
+class ResultColumns(NamedTuple):
+    """A study table's columns that ``trip_savings`` reads, as arrays over all its rows, read once so that any
+    subset of the rows (one variant of a sweep, a set of trips) is paired without pandas (``savings``)."""
 
-    Raises ``RecommendationError`` when the table has no hybrid with its baseline car on a complete trip.
+    cycle_of: np.ndarray
+    """Each row's trip, an index into ``cycles``."""
+    cycles: np.ndarray
+    """The table's trips (ascending)."""
+    driver: np.ndarray
+    driving_of: np.ndarray
+    """Each row's driving, an index into ``DRIVINGS`` (-1: another)."""
+    hybrid: np.ndarray
+    icev: np.ndarray
+    ok: np.ndarray
+    """Whether the row was solved (no ``status`` column: every row)."""
+    motor_kw: np.ndarray
+    dfc_h_pct: np.ndarray
+    fc_l_per_100km: np.ndarray
+    distance_km: np.ndarray
+
+    def savings(self, rows: np.ndarray | None = None) -> TripSavings:
+        """``trip_savings`` of the table's rows ``rows`` (indices, ascending; None: every row)."""
+        return _savings(self, np.arange(self.ok.size) if rows is None else rows)
+
+
+def result_columns(results: pd.DataFrame) -> ResultColumns:
+    """The columns of a study table (``hevcore.analysis.load_results`` or a sweep's rows) that pair trips.
+
+    Raises ``RecommendationError`` when a column is missing.
     """
     missing = {"cycle", "driver", "driving", "powertrain", "motor_kw", "fc_l_per_100km", "dfc_h_pct",
                "distance_km"} - set(results.columns)
     if missing:
         raise RecommendationError(f"the results table lacks the columns {', '.join(sorted(missing))}")
-    ok = results if "status" not in results.columns else results[results["status"] == "ok"]
+    cycle_of, cycles = pd.factorize(results["cycle"], sort=True)
+    driving_code, drivings = pd.factorize(results["driving"])
+    powertrain = results["powertrain"]
+    ok = np.ones(len(results), bool) if "status" not in results.columns else (results["status"] == "ok").to_numpy()
+    return ResultColumns(
+        cycle_of=cycle_of, cycles=np.asarray(cycles, dtype=object), driver=results["driver"].to_numpy(dtype=object),
+        driving_of=np.append(pd.Index(DRIVINGS).get_indexer(drivings), -1)[driving_code],
+        hybrid=(powertrain == "hev").to_numpy(), icev=(powertrain == "icev").to_numpy(), ok=ok,
+        **{name: results[name].to_numpy(dtype=float) for name in
+           ("motor_kw", "dfc_h_pct", "fc_l_per_100km", "distance_km")})
+
+
+def trip_savings(results: pd.DataFrame) -> TripSavings:
+    """The paired arrays of a study table (``hevcore.analysis.load_results`` or a sweep's rows).
+
+    Raises ``RecommendationError`` when the table has no hybrid with its baseline car on a complete trip.
+    """
+    return result_columns(results).savings()
+
+
+def _savings(table: ResultColumns, rows: np.ndarray) -> TripSavings:
     # Arrays indexed by (trip, driving, motor) rather than pivoted tables: the Which motor? page pairs some sixty
     # sweep variants with the base, and pandas' reshaping cost most of its first draw.
-    cycle_of, cycles = pd.factorize(ok["cycle"], sort=True)
-    driving = ok["driving"].to_numpy(dtype=object)
-    drivings = tuple(d for d in DRIVINGS if d in set(driving))
-    hybrid = (ok["powertrain"] == "hev").to_numpy()
-    icev = (ok["powertrain"] == "icev").to_numpy()
-    motor = ok["motor_kw"].to_numpy(dtype=float)
+    rows = rows[table.ok[rows]]
+    trips, cycle_of = np.unique(table.cycle_of[rows], return_inverse=True)
+    present = np.zeros(len(DRIVINGS) + 1, bool)
+    present[table.driving_of[rows]] = True  # an unknown driving (-1) marks the extra last cell
+    drivings = tuple(d for i, d in enumerate(DRIVINGS) if present[i])
+    hybrid, icev = table.hybrid[rows], table.icev[rows]
+    motor = table.motor_kw[rows]
     motors = np.unique(motor[hybrid])
     if not drivings or motors.size == 0 or not icev.any():
         raise RecommendationError("the results table needs hybrids and the baseline car on the same trips")
-    driving_of = pd.Index(drivings).get_indexer(driving)
+    local = np.cumsum(present[:-1]) - 1
+    driving_of = np.where(table.driving_of[rows] >= 0, local[table.driving_of[rows]], -1)
     known = driving_of >= 0
-    n_cycles, n_drivings, n_motors = len(cycles), len(drivings), motors.size
+    n_cycles, n_drivings, n_motors = trips.size, len(drivings), motors.size
     hev_rows = hybrid & known
     hev_cell = (cycle_of[hev_rows] * n_drivings + driving_of[hev_rows]) * n_motors \
         + np.searchsorted(motors, motor[hev_rows])
@@ -159,25 +207,25 @@ def trip_savings(results: pd.DataFrame) -> TripSavings:
         raise RecommendationError("the results table has a trip twice for one driving and powertrain; pass one "
                                   "variant of a sweep at a time")
 
-    def spread(values: str, rows: np.ndarray, cells: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    def spread(values: np.ndarray, which: np.ndarray, cells: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
         out = np.full(int(np.prod(shape)), np.nan)
-        out[cells] = ok[values].to_numpy(dtype=float)[rows]
+        out[cells] = values[rows][which]
         return out.reshape(shape)
 
-    saving = spread("dfc_h_pct", hev_rows, hev_cell, (n_cycles, n_drivings, n_motors))
-    fc = spread("fc_l_per_100km", hev_rows, hev_cell, (n_cycles, n_drivings, n_motors))
-    base_fc = spread("fc_l_per_100km", icev_rows, icev_cell, (n_cycles, n_drivings))
-    distance = spread("distance_km", icev_rows, icev_cell, (n_cycles, n_drivings))
+    saving = spread(table.dfc_h_pct, hev_rows, hev_cell, (n_cycles, n_drivings, n_motors))
+    fc = spread(table.fc_l_per_100km, hev_rows, hev_cell, (n_cycles, n_drivings, n_motors))
+    base_fc = spread(table.fc_l_per_100km, icev_rows, icev_cell, (n_cycles, n_drivings))
+    distance = spread(table.distance_km, icev_rows, icev_cell, (n_cycles, n_drivings))
     complete = ~(np.isnan(saving).any(axis=(1, 2)) | np.isnan(fc).any(axis=(1, 2))
                  | np.isnan(base_fc).any(axis=1) | np.isnan(distance).any(axis=1))
     if not complete.any():
         raise RecommendationError("no trip of the results table solved with every motor and the baseline car")
     first_row = np.unique(cycle_of, return_index=True)[1]
-    drivers = ok["driver"].to_numpy(dtype=object)[first_row][complete]
+    drivers = table.driver[rows][first_row][complete]
     drivers = np.array(["" if d is None or d != d else d for d in drivers], dtype=object)
     keep = np.flatnonzero(complete)
     return TripSavings(
-        motors_kw=motors, cycles=np.asarray(cycles, dtype=object)[keep], drivers=drivers, drivings=drivings,
+        motors_kw=motors, cycles=table.cycles[trips[keep]], drivers=drivers, drivings=drivings,
         saving_pct={d: saving[keep, i] for i, d in enumerate(drivings)},
         fuel_saved_l_per_100km={d: base_fc[keep, i, None] - fc[keep, i] for i, d in enumerate(drivings)},
         distance_km={d: distance[keep, i] for i, d in enumerate(drivings)})
