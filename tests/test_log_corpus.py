@@ -2,6 +2,11 @@
 from the right columns, or refused with its message; every accepted one gets an automated twin that holds its
 window; a file on disk reads as its bytes do."""
 
+import os
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 from log_corpus import base_trip, corpus
@@ -108,3 +113,15 @@ def test_a_damaged_log_is_read_or_refused_with_a_message_never_a_crash(name):
             import_log(damaged, unit=log.unit, name=name)
         except CycleError as exc:
             assert "\n" not in str(exc) and str(exc)
+
+
+def test_the_excel_reader_is_imported_only_for_an_excel_log():
+    # openpyxl takes a few tenths of a second to import: every page imports the log reader, few read a workbook.
+    code = ("import sys; from hevcore.cycles import import_log; before = 'openpyxl' in sys.modules; "
+            "from log_corpus import corpus; "
+            "log = next(c for c in corpus() if c.name.endswith('.xlsx')); "
+            "import_log(log.data, unit=log.unit, name=log.name); print(before, 'openpyxl' in sys.modules)")
+    here = Path(__file__).parent
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=here,
+                          env={**os.environ, "PYTHONPATH": f"{here}{os.pathsep}{here.parent}"})
+    assert done.stdout.split() == ["False", "True"], done.stderr

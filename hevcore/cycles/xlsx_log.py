@@ -10,7 +10,6 @@ import datetime
 import io
 
 import numpy as np
-import openpyxl
 
 from hevcore.cycles.log_table import LogTable, find_header, unique_columns
 from hevcore.errors import CycleError
@@ -57,6 +56,8 @@ def xlsx_table(data: bytes) -> LogTable:
     CycleError
         When the file is not a readable workbook or its sheet has no data rows.
     """
+    import openpyxl  # here, not at the top: it takes a few tenths of a second to import, and only Excel logs need it
+
     try:
         workbook = openpyxl.load_workbook(io.BytesIO(data), read_only=True, data_only=True)
         try:
