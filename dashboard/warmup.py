@@ -145,20 +145,24 @@ def _preload() -> None:
 
 def _solve_default_view() -> None:
     """Once the kernels are ready, solve what the trip pages show before anything is chosen (the Trip explorer's
-    trip, motor and drivings, the shipped settings) into their caches: the first visitor's trace is then drawn
-    without a solve. Being full-length, they also touch the working memory of a solve first, which a virtual
-    machine may be slow to hand over the first time (on the machine of benchmarks/, the first full UDDS solve of a
+    trip, motor and drivings, the shipped settings) and build its trace figure, into the pages' caches: the first
+    visitor's trace is then drawn without a solve, and without the figure's build, which took half of that page's
+    first run on the machine of benchmarks/. Being full-length, the solves also touch the working memory of a solve
+    first, which a virtual machine may be slow to hand over the first time (there, the first full UDDS solve of a
     process took 0.37 s, the next 0.07 s)."""
     from dashboard import selectors, solves
+    from dashboard.controller_views import trace_chart
     from dashboard.whatif import default_whatif
 
     if not wait().ready:
         return  # the pages report why
     trip, motor_kw, drivings = selectors.default_trip_view()
+    settings = default_whatif()
     try:
-        solves.trip_view(trip, motor_kw, drivings, default_whatif())
+        view = solves.trip_view(trip, motor_kw, drivings, settings)
     except HevcoreError:
-        pass  # the page then solves, and says what failed
+        return  # the page then solves, and says what failed
+    trace_chart(trip.digest, settings, motor_kw, tuple(drivings), selectors.OPTIMUM_ONLY, view.solutions, {})
 
 
 def start() -> None:

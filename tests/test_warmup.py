@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import subprocess
 import sys
+import threading
 from pathlib import Path
 
 from dashboard import warmup
@@ -55,18 +56,25 @@ def test_preload_imports_every_module_of_the_dashboard_and_the_analysis():
     assert int(found) > 30 and missing == "0" and pandas == "True"
 
 
-def test_the_warm_up_solves_the_trip_explorers_first_view(monkeypatch):
+def test_the_warm_up_solves_and_draws_the_trip_explorers_first_view(monkeypatch):
     from tests.test_app_pages import assert_clean, open_page
 
+    import dashboard.controller_views
     import hevcore.control
 
     warmup._solve_default_view()
 
-    def solve_again(*args, **kwargs):
-        raise AssertionError("the Trip explorer's first view was solved again")
+    def again(*args, **kwargs):
+        raise AssertionError("the Trip explorer's first view was solved or drawn again")
 
-    monkeypatch.setattr(hevcore.control, "solve", solve_again)
+    monkeypatch.setattr(hevcore.control, "solve", again)
+    monkeypatch.setattr(dashboard.controller_views, "trace_figure", again)
     at = open_page("Trip_explorer")
     assert_clean(at)
     assert len(at.get("plotly_chart")) == 1
     assert at.metric[0].label == "Fuel consumption" and at.metric[0].value.endswith("L/100 km")
+    # The warm-up's own preload (started by the first wait) may still be reading and drawing: a daemon thread left
+    # in a library's native code when the interpreter exits can abort or hang it.
+    for thread in threading.enumerate():
+        if thread.name == "hevcore-preload":
+            thread.join(120)
