@@ -45,7 +45,6 @@ with layout.guarded():
     def controller_view(digest: str, settings: whatif.WhatIf, controller: str, _rows: pd.DataFrame):
         return {who: recommend_for_trip(_rows, who) for who in ("dp", controller)}, controller_gap(_rows, controller)
 
-
     choices = Choices(("motor", "driving", "controller", *whatif.PARAMS))
     with layout.choices_box():
         # Any file reaches the importer, which names what a refused one is and what to export instead.
