@@ -19,6 +19,8 @@ ICON = Path(__file__).resolve().parents[1] / "assets" / "icon.svg"
 """The browser tab's icon, served by the app itself (a Material icon would be fetched from the internet)."""
 
 PRELOAD = "_plotly_preload_slot"
+PRELOADED = "_plotly_preloaded"
+"""Session state: the preload chart has been sent in this session, so its browser tab has loaded plotly.js."""
 PRELOAD_FIGURE = {"data": [{"type": "scatter", "x": [], "y": []}],
                   "layout": {"height": 10, "margin": {"t": 0, "b": 0, "l": 0, "r": 0}}}
 
@@ -45,9 +47,13 @@ def page(title: str, intro: str | None = None, charts: bool = False) -> None:
     if charts:
         # An empty chart, sent before the page imports and computes, makes the browser load plotly.js meanwhile
         # rather than afterwards (about half a second on a first visit); guarded() removes it when the page is done.
+        # Once per session: the tab keeps plotly.js, and drawing and removing the chart on every rerun cost each
+        # control change a plot. The slot itself stays, so that the elements after it keep their places.
         slot = st.empty()
-        slot.plotly_chart(PRELOAD_FIGURE, key="_plotly_preload")
-        st.session_state[PRELOAD] = slot
+        if not st.session_state.get(PRELOADED):
+            slot.plotly_chart(PRELOAD_FIGURE, key="_plotly_preload")
+            st.session_state[PRELOAD] = slot
+            st.session_state[PRELOADED] = True
 
 
 def choices_box():

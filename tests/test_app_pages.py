@@ -91,6 +91,29 @@ def test_every_page_file_is_registered_once_at_its_old_address():
                                                "How_it_works"]
 
 
+
+def _preloading_page() -> None:
+    """A page with charts that notes, per run, whether it sent the plotly preload (before its guard removes it)."""
+    import streamlit as st
+
+    from dashboard import layout
+
+    layout.page("Preload", charts=True)
+    st.session_state.setdefault("preload_sent", []).append(layout.PRELOAD in st.session_state)
+    with layout.guarded():
+        st.plotly_chart({"data": [{"type": "bar", "x": [1], "y": [1]}]}, key="figure")
+
+
+def test_plotly_preload_goes_to_a_sessions_first_run_only():
+    """The empty chart that starts the browser loading plotly.js is sent once per session: a rerun (a control
+    change) would otherwise draw and remove it again, a plot more for the browser on every change."""
+    at = AppTest.from_function(_preloading_page).run()
+    at.run()
+    assert at.session_state["preload_sent"] == [True, False]
+    assert not at.exception and len(at.get("plotly_chart")) >= 1
+    # A new session (a reloaded tab, which has to load plotly.js again) gets it again.
+    assert AppTest.from_function(_preloading_page).run().session_state["preload_sent"] == [True]
+
 # --- home -------------------------------------------------------------------------------------------------------
 
 def test_home_shows_schematic_findings_and_links():
