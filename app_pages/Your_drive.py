@@ -80,7 +80,7 @@ with layout.guarded():
 
     cycle = kept.imported.cycle
     for warning in kept.imported.warnings:
-        st.warning(uploads.for_the_page(warning))
+        st.warning(layout.sentence(uploads.for_the_page(warning)))
     stats = cycle.stats
     layout.metrics([("Duration", f"{stats.duration_s / 60:.1f} min", None),
                     ("Distance", f"{stats.distance_km:.2f} km", None),

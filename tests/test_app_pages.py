@@ -455,6 +455,9 @@ def test_your_drive_sweeps_an_upload_in_memory_only():
     assert numbers["Motor, human driver"].endswith("kW") and numbers["Duration"].endswith("min")
     assert number(numbers["Fuel saved, automated hybrid"]) > 0
     assert "The rule: the smallest motor" in texts(at.caption)
+    # The importer's note on the unit, as a sentence (the library's messages start lower case, without a stop).
+    assert [w.value for w in at.warning] == ["Speed unit not given; column name 'speed_mps' suggests mps, which is "
+                                             "used."]
     assert len(charts(at)) == 5
     first = [m.value for m in at.metric]
     at.select_slider(key="motor").set_value(5.0).run()
