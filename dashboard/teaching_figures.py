@@ -187,11 +187,24 @@ MAP_ROW, CHOICE_ROW = [0.55, 1.0], [0.0, 0.38]
 CANDIDATES_X, ALTERNATIVES_X = [0.0, 0.56], [0.74, 0.94]
 
 
+def _cell_centres(axis: str, values: np.ndarray) -> dict:
+    """A heat map's cell centres along ``axis`` ("x" or "y") as a start and a step where they are evenly spaced, as
+    the thinned map's always are, else as they are: plotly.js draws an evenly spaced map as one image with a pixel
+    per cell, but one given by arrays cell by cell (the decision figure drew in about 57 ms instead of 95 ms in
+    headless Chromium, and it is drawn again at every second chosen)."""
+    values = np.asarray(values, dtype=float)
+    steps = np.diff(values)
+    if values.size > 1 and steps[0] > 0 and np.allclose(steps, steps[0], rtol=1e-9, atol=0.0):
+        return {f"{axis}0": float(values[0]), f"d{axis}": float(steps[0])}
+    return {axis: values}
+
+
 def cost_to_go_layers(found: PathCostToGo) -> dict:
     """The parts of the decision figure that do not move with the second: the heat map of the cost-to-go over time
     and SoC (``hevcore.dp.decision.path_cost_to_go``, thinned for drawing) and the optimal path over it, as plotly
     trace dicts (``data``), and the map's axes (``axes``)."""
-    heat = {"type": "heatmap", "x": found.seconds, "y": PERCENT * found.soc, "z": found.value_g.T,
+    heat = {"type": "heatmap", **_cell_centres("x", found.seconds), **_cell_centres("y", PERCENT * found.soc),
+            "z": found.value_g.T,
             "colorscale": SEQUENTIAL, "zmin": 0.0,
             "colorbar": {"title": {"text": "g", "side": "top"}, "thickness": 18, "tickfont": {"size": FONT_PX - 2},
                          "y": sum(MAP_ROW) / 2, "len": MAP_ROW[1] - MAP_ROW[0], "yanchor": "middle"},

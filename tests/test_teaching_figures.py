@@ -66,7 +66,10 @@ def test_the_cost_to_go_map_is_the_solves_thinned_for_drawing(urban_trip):
     fig = tf.decision_figure(drawn, explain_decision(kept, 300))
     heat, path, marker = fig.data[:3]
     np.testing.assert_allclose(np.asarray(heat.z), drawn.value_g.T)
-    np.testing.assert_allclose(heat.y, 100 * drawn.soc)
+    # Evenly spaced cells given as start and step (plotly.js then draws the map as one image), at the map's points.
+    assert heat.x is None and heat.y is None
+    np.testing.assert_allclose(heat.x0 + heat.dx * np.arange(drawn.seconds.size), drawn.seconds)
+    np.testing.assert_allclose(heat.y0 + heat.dy * np.arange(drawn.soc.size), 100 * drawn.soc, rtol=1e-12)
     assert list(marker.x) == [300] and marker.y[0] == pytest.approx(100 * full.path_soc[300])
     assert path.y.size == full.path_soc.size
     table = cost_map_table(drawn)
@@ -95,3 +98,10 @@ def test_the_decision_chart_draws_every_candidate_and_the_runners_up(udds):
             assert text == "not possible" and value == 0
         else:
             assert value == pytest.approx(alternative.extra_cost_g) and text.startswith("+")
+
+
+def test_heat_map_cells_are_a_start_and_a_step_only_where_evenly_spaced():
+    assert tf._cell_centres("x", np.arange(0.0, 20.0, 4.0)) == {"x0": 0.0, "dx": 4.0}
+    uneven = tf._cell_centres("y", np.array([40.0, 40.4, 41.2]))
+    assert list(uneven) == ["y"] and list(uneven["y"]) == [40.0, 40.4, 41.2]
+    assert list(tf._cell_centres("x", np.array([3.0]))) == ["x"]  # one cell has no step
