@@ -35,8 +35,8 @@ def page(title: str, intro: str | None = None, charts: bool = False) -> None:
     """Write the page's title (with the glossary beside it) and its one-paragraph introduction.
 
     Pages call this first and import the rest of the dashboard inside ``guarded()``: the title (and, with
-    ``charts``, the plotly preload) reach the browser before the imports and the computing, and an import that
-    fails shows a message rather than a traceback.
+    ``charts``, on a session's first run with charts, the plotly preload) reach the browser before the imports and
+    the computing, and an import that fails shows a message rather than a traceback.
     """
     with st.container(horizontal=True, vertical_alignment="center"):
         st.title(title, width="stretch")
