@@ -185,7 +185,7 @@ def _savings(table: ResultColumns, rows: np.ndarray) -> TripSavings:
     # Arrays indexed by (trip, driving, motor) rather than pivoted tables: the Which motor? page pairs some sixty
     # sweep variants with the base, and pandas' reshaping cost most of its first draw.
     rows = rows[table.ok[rows]]
-    trips, cycle_of = np.unique(table.cycle_of[rows], return_inverse=True)
+    trips, first_row, cycle_of = np.unique(table.cycle_of[rows], return_index=True, return_inverse=True)
     present = np.zeros(len(DRIVINGS) + 1, bool)
     present[table.driving_of[rows]] = True  # an unknown driving (-1) marks the extra last cell
     drivings = tuple(d for i, d in enumerate(DRIVINGS) if present[i])
@@ -220,7 +220,6 @@ def _savings(table: ResultColumns, rows: np.ndarray) -> TripSavings:
                  | np.isnan(base_fc).any(axis=1) | np.isnan(distance).any(axis=1))
     if not complete.any():
         raise RecommendationError("no trip of the results table solved with every motor and the baseline car")
-    first_row = np.unique(cycle_of, return_index=True)[1]
     drivers = table.driver[rows][first_row][complete]
     drivers = np.array(["" if d is None or d != d else d for d in drivers], dtype=object)
     keep = np.flatnonzero(complete)
