@@ -127,7 +127,7 @@ def sensitivity_stamp() -> float | None:
 
 @st.cache_resource(show_spinner=False, max_entries=2)
 def _variant_pairs(folder: str, stamp: float) -> list:
-    return analysis.variant_pairs(*analysis.load_sensitivity(folder))
+    return analysis.variant_pairs(*analysis.load_sensitivity(folder, analysis.PAIR_COLUMNS))
 
 
 def variant_pairs() -> list:

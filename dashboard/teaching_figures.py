@@ -16,6 +16,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from dashboard.figures.frame import TICK_LABELS
 from dashboard.style import (AXIS, BLUE, GREY, PURPLE, QUANTITY_COLOURS, SEQUENTIAL, SKY_BLUE, SOURCE_COLOURS,
                              VERMILLION, grams, powertrain_colour)
 from hevcore.analysis import energy_flows as ef
@@ -63,8 +64,8 @@ COLOURS = {ef.FUEL: ENGINE, ef.BATTERY: ELECTRIC, ef.BATTERY_DRAWN: ELECTRIC, KI
 def _large(fig: go.Figure) -> go.Figure:
     """Projector-sized text everywhere: axis titles and ticks, legend, hover (the dashboard's theme sets its own
     smaller sizes per axis, which a figure-wide font would not override)."""
-    fig.update_xaxes(tickfont={"size": FONT_PX - 2}, title_font={"size": FONT_PX})
-    fig.update_yaxes(tickfont={"size": FONT_PX - 2}, title_font={"size": FONT_PX})
+    fig.update_xaxes(tickfont={"size": FONT_PX - 2}, title_font={"size": FONT_PX}, **TICK_LABELS)
+    fig.update_yaxes(tickfont={"size": FONT_PX - 2}, title_font={"size": FONT_PX}, **TICK_LABELS)
     fig.update_layout(font={"size": FONT_PX}, legend_font={"size": FONT_PX}, hoverlabel_font={"size": FONT_PX})
     return fig
 
@@ -178,8 +179,9 @@ dict is validated once, several times faster than ``make_subplots`` and updates,
 
 
 def _axis(title: str, **more) -> dict:
-    """An axis with ``_large``'s fonts."""
-    return {"title": {"text": title, "font": {"size": FONT_PX}}, "tickfont": {"size": FONT_PX - 2}, **more}
+    """An axis with ``_large``'s fonts and tick labels."""
+    return {"title": {"text": title, "font": {"size": FONT_PX}}, "tickfont": {"size": FONT_PX - 2}, **TICK_LABELS,
+            **more}
 
 
 MAP_ROW, CHOICE_ROW = [0.55, 1.0], [0.0, 0.38]

@@ -83,6 +83,16 @@ def test_every_page_renders_with_the_glossary(entry):
         assert term in glossary, term
 
 
+@pytest.mark.parametrize("entry", PAGES, ids=[p.title for p in PAGES])
+def test_every_figure_draws_its_tick_labels_without_measuring_them(entry):
+    """plotly.js's default hides tick labels past the figure's edge by measuring each one at every draw."""
+    at = open_page(Path(entry.file).stem)
+    for chart in at.get("plotly_chart"):
+        layout = json.loads(chart.proto.spec)["layout"]
+        for name in (k for k in layout if k.startswith(("xaxis", "yaxis"))):
+            assert layout[name].get("ticklabeloverflow") == "allow", (entry.title, name)
+
+
 def test_every_page_file_is_registered_once_at_its_old_address():
     files = sorted(p.name for p in (ROOT / "app_pages").glob("*.py"))
     assert sorted(Path(p.file).name for p in PAGES) == files

@@ -10,7 +10,8 @@ import pytest
 
 from hevcore.analysis.decision_rules import AbsoluteMargin, NetPresentValue, RelativeShare
 from hevcore.analysis.economics import load_economics
-from hevcore.analysis.model_robustness import load_sensitivity, recommendation_changes, tornado, variant_pairs
+from hevcore.analysis.model_robustness import (PAIR_COLUMNS, load_sensitivity, recommendation_changes, tornado,
+                                               variant_pairs)
 from hevcore.errors import RecommendationError
 from tests.hand_tables import SHIFTS, VARIANTS, sensitivity_tables, write_sweep_folder
 
@@ -80,6 +81,23 @@ def test_a_sweeps_results_folder_reads_back_and_missing_ones_give_a_hint(sensiti
     (folder / "_variants.csv").unlink()
     with pytest.raises(RecommendationError, match="variants table"):
         load_sensitivity(folder)
+
+
+def test_reading_only_the_paired_columns_gives_the_same_tornado_and_changes(sensitivity, tmp_path):
+    rows, variants = sensitivity
+    folder = tmp_path / "sensitivity"
+    write_sweep_folder(folder, rows.drop(columns="controller", errors="ignore"), variants)
+    full_rows, full_variants = load_sensitivity(folder)
+    # A column the sweep did not write (here the controller) is left out, not an error.
+    few_rows, few_variants = load_sensitivity(folder, PAIR_COLUMNS)
+    assert list(few_rows.columns) == [c for c in PAIR_COLUMNS if c in full_rows.columns]
+    assert "controller" not in few_rows.columns and len(few_rows) == len(full_rows)
+    assert isinstance(few_rows["variant"].dtype, pd.CategoricalDtype)
+    pd.testing.assert_frame_equal(tornado(variant_pairs(few_rows, few_variants)),
+                                  tornado(variant_pairs(full_rows, full_variants)))
+    rules = [AbsoluteMargin(1.5), RelativeShare(95.0), NetPresentValue(load_economics())]
+    pd.testing.assert_frame_equal(recommendation_changes(variant_pairs(few_rows, few_variants), rules),
+                                  recommendation_changes(variant_pairs(full_rows, full_variants), rules))
 
 
 def test_variants_are_compared_with_the_base_on_the_trips_both_solved(sensitivity):

@@ -29,11 +29,20 @@ HOVER = {
 """Hover formats, each with its unit: as many decimals as the model stands behind."""
 
 
+TICK_LABELS = {"ticklabeloverflow": "allow"}
+"""Tick labels are drawn where they fall. By default plotly.js hides those that pass the figure's edge, which it
+finds by measuring every label of every axis one by one, each time it draws (three times per figure on arrival in
+Streamlit's chart): about 0.2 s of the 3.5 s the browser is busy drawing the Which motor? page. The margins leave
+the labels room."""
+
+
 def finish(fig: go.Figure, height: int, *, hovermode: str = "closest", top: int = 40, **layout) -> go.Figure:
-    """Common layout: the legend above the plot, modest margins, full-length hover names."""
+    """Common layout: the legend above the plot, modest margins, full-length hover names, ``TICK_LABELS``."""
     fig.update_layout(height=height, margin={"l": 70, "r": 20, "t": top, "b": 50}, hovermode=hovermode,
                       legend=LEGEND_TOP,
                       hoverlabel={"namelength": -1}, **layout)
+    fig.update_xaxes(**TICK_LABELS)
+    fig.update_yaxes(**TICK_LABELS)
     return fig
 
 

@@ -27,7 +27,7 @@ _HOMES = {
     "recommendations_by_driver": "recommendation",
     "load_sensitivity": "model_robustness", "load_variants": "model_robustness", "source_changes": "model_robustness",
     "recommendation_changes": "model_robustness", "tornado": "model_robustness",
-    "variant_pairs": "model_robustness",
+    "variant_pairs": "model_robustness", "PAIR_COLUMNS": "model_robustness",
     "COLUMNS": "trip_sweep", "CONTROLLER_COLUMNS": "trip_sweep", "DRIVINGS": "trip_sweep",
     "STUDY_MOTORS_KW": "trip_sweep", "controller_rows": "trip_sweep", "sweep_trip": "trip_sweep",
 }

@@ -19,9 +19,11 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+import pyarrow.parquet as pq
 
 from hevcore.analysis.decision_rules import DecisionRule, NetPresentValue
-from hevcore.analysis.trip_savings import ResultColumns, TripSavings, result_columns
+from hevcore.analysis.trip_savings import PAIRED_COLUMNS, ResultColumns, TripSavings, result_columns
 from hevcore.components.motor_sizes import default_motor_sizes
 from hevcore.errors import HevcoreError, RecommendationError
 from hevcore.paths import SENSITIVITY_DIR
@@ -29,6 +31,9 @@ from hevcore.paths import SENSITIVITY_DIR
 BASE = "base"
 VARIANT_COLUMNS = ("variant", "parameter", "level", "value", "description")
 TORNADO_MOTOR_KW = default_motor_sizes().default_kw
+PAIR_COLUMNS = (*PAIRED_COLUMNS, "status", "variant", "battery_kwh", "controller")
+"""The sensitivity rows' columns that ``variant_pairs`` reads (those of them a sweep has): what ``tornado`` and
+``recommendation_changes`` need."""
 
 
 @dataclass(frozen=True)
@@ -51,18 +56,31 @@ def load_variants(directory: str | Path = SENSITIVITY_DIR) -> pd.DataFrame:
     return pd.read_csv(file, keep_default_na=False)
 
 
-def load_sensitivity(directory: str | Path = SENSITIVITY_DIR) -> tuple[pd.DataFrame, pd.DataFrame]:
+def load_sensitivity(directory: str | Path = SENSITIVITY_DIR,
+                     columns: tuple[str, ...] | None = None) -> tuple[pd.DataFrame, pd.DataFrame]:
     """The sensitivity rows and the variants table of a sweep's results folder; raises ``RecommendationError``
-    when the sweep has not been run there."""
+    when the sweep has not been run there.
+
+    ``columns``: read only those of the rows' columns the sweep wrote (e.g. ``PAIR_COLUMNS``); all if None. Text
+    columns come as categories.
+    """
     directory = Path(directory)
     hint = "run python -m hevcore sweep scenarios/sensitivity.toml"
-    if not directory.is_dir() or not any(directory.glob("*.parquet")):
+    files = sorted(directory.glob("*.parquet")) if directory.is_dir() else []
+    if not files:
         raise RecommendationError(f"no sensitivity results at {directory}: {hint}")
     try:
         variants = load_variants(directory)
     except HevcoreError:
         raise RecommendationError(f"the sensitivity results at {directory} lack their variants table: {hint}") from None
-    return pd.read_parquet(directory), variants.rename(columns={"why": "description"})
+    # A sweep's files share one schema. Its few distinct strings are read as categories, which pairing compares and
+    # factorises by their codes; converting columns nobody reads took most of the read.
+    schema = pq.read_schema(files[0])
+    read = schema.names if columns is None else [name for name in columns if name in schema.names]
+    strings = [name for name in read if pa.types.is_string(schema.field(name).type)
+               or pa.types.is_large_string(schema.field(name).type)]
+    rows = pq.read_table(directory, columns=read, read_dictionary=strings).to_pandas()
+    return rows, variants.rename(columns={"why": "description"})
 
 
 def _check(rows: pd.DataFrame, variants: pd.DataFrame) -> None:
