@@ -23,7 +23,7 @@ import pyarrow as pa
 import pyarrow.parquet as pq
 
 from hevcore.analysis.decision_rules import DecisionRule, NetPresentValue
-from hevcore.analysis.trip_savings import PAIRED_COLUMNS, ResultColumns, TripSavings, result_columns
+from hevcore.analysis.trip_savings import REQUIRED_COLUMNS, ResultColumns, TripSavings, result_columns
 from hevcore.components.motor_sizes import default_motor_sizes
 from hevcore.errors import HevcoreError, RecommendationError
 from hevcore.paths import SENSITIVITY_DIR
@@ -31,7 +31,7 @@ from hevcore.paths import SENSITIVITY_DIR
 BASE = "base"
 VARIANT_COLUMNS = ("variant", "parameter", "level", "value", "description")
 TORNADO_MOTOR_KW = default_motor_sizes().default_kw
-PAIR_COLUMNS = (*PAIRED_COLUMNS, "status", "variant", "battery_kwh", "controller")
+PAIR_COLUMNS = (*REQUIRED_COLUMNS, "status", "variant", "battery_kwh", "controller")
 """The sensitivity rows' columns that ``variant_pairs`` reads (those of them a sweep has): what ``tornado`` and
 ``recommendation_changes`` need."""
 

@@ -20,8 +20,9 @@ ALL_DRIVERS = "all"
 """The cohort of every trip."""
 MEMO_ENTRIES = 16
 """Means kept per table: the cohorts of both drivings under a few resample sets."""
-PAIRED_COLUMNS = ("cycle", "driver", "driving", "powertrain", "motor_kw", "fc_l_per_100km", "dfc_h_pct", "distance_km")
-"""The study table's columns that pairing needs (``result_columns``), besides the optional ``status``."""
+REQUIRED_COLUMNS = ("cycle", "driver", "driving", "powertrain", "motor_kw", "fc_l_per_100km", "dfc_h_pct",
+                    "distance_km")
+"""The study table's columns that ``result_columns`` needs to pair trips (``status`` is optional)."""
 
 
 @dataclass(frozen=True)
@@ -159,7 +160,7 @@ def result_columns(results: pd.DataFrame) -> ResultColumns:
 
     Raises ``RecommendationError`` when a column is missing.
     """
-    missing = set(PAIRED_COLUMNS) - set(results.columns)
+    missing = set(REQUIRED_COLUMNS) - set(results.columns)
     if missing:
         raise RecommendationError(f"the results table lacks the columns {', '.join(sorted(missing))}")
     cycle_of, cycles = pd.factorize(results["cycle"], sort=True)
