@@ -47,6 +47,10 @@ ECONOMIC_HELP = {
     "integration_usd": "The clutch, cabling, cooling and controls, net of the starter and alternator (an estimate).",
 }
 ECONOMIC_PARAMS = tuple(UNITS.get(field, (1.0, field))[1] for field in ECONOMIC_INPUTS)
+# The tabs below the answer, by their name in the link. Only the open tab is computed and drawn: the first view is
+# the answer, its decision curve and its bootstrap, and each other part costs its time only when opened.
+VIEWS = {"sure": "How sure", "drivers": "Per driver", "robust": "How robust", "cost": "At what cost"}
+VIEW_KEY = "which_motor_view"
 
 
 def _shown(economics, field: str) -> float:
@@ -92,7 +96,7 @@ with layout.guarded():
 
     from dashboard import recommendation as compute
     from dashboard import selectors
-    from dashboard.choices import Choices
+    from dashboard.choices import Choices, one_of
     from dashboard.export import chart, file_stem
     from dashboard.figures import recommendation as figures
     from dashboard.study_results import result_drivers
@@ -116,7 +120,7 @@ with layout.guarded():
         return spread, figures.tornado_figure(spread)
 
     drivers = result_drivers()
-    choices = Choices(("driver", "rule", "resamples", "seed", "drive_costs", *ECONOMIC_PARAMS))
+    choices = Choices(("driver", "rule", "resamples", "seed", "view", "drive_costs", *ECONOMIC_PARAMS))
     with layout.choices_box():
         driver = selectors.cohort(choices, drivers, "Trips of") or selectors.ALL
         rule_name = choices.choose(st.selectbox, "rule", "Decision rule", RULES, compute.default_rule().name,
@@ -130,13 +134,18 @@ with layout.guarded():
                                         "the driver has; human and automated share the draws.")
         seed = int(choices.number(st, "seed", "Bootstrap seed", 1.0, 0.0, 1e6, 1.0, width=160))
 
-    headline, curve_box, sure_box, table_box, robust_box, money_box = (st.container() for _ in range(6))
+    headline, curve_box = st.container(), st.container()
+    labels = list(VIEWS.values())
+    choices.seed(VIEW_KEY, labels[0], lambda label: label in labels,
+                 lambda raw: VIEWS[one_of(raw, VIEWS, "view")], "view")
+    sure_box, table_box, robust_box, money_box = st.tabs(labels, key=VIEW_KEY, on_change="rerun")
+    view = next(name for name, label in VIEWS.items() if label == st.session_state[VIEW_KEY])
+    choices.keep("view", None if view == "sure" else view)
 
     def economics_view():
         """The economics: its inputs, the NPV of each motor and its best motor per driver and per estimate;
         returns the Economics and the npv rule's answer. Everything an economic input changes is drawn here, so
         that unless the page's rule is npv an economic what-if reruns only this part of the page."""
-        st.subheader("At what cost")
         inputs = st.expander("Economics: prices, use, discounting, costs (defaults and sources in "
                              "data/economics.toml)", expanded=True)
         economics = economic_inputs(choices, inputs, compute)
@@ -226,8 +235,8 @@ with layout.guarded():
         with layout.guarded():  # a fragment's own rerun is not inside the page's guard
             economics_view()
 
-    # An economic input reruns the economics alone, unless the page's own answer is the npv rule's; then they come
-    # first, else last, so that the answer and its figures above reach the browser before the economics are done.
+    # The economics run only in their open tab, where an economic input reruns them alone (a fragment), unless the
+    # page's own answer is the npv rule's: then they run first, in their tab whether it is open or not.
     economics = money = None
     if rule_name == "npv":
         with money_box:
@@ -266,36 +275,39 @@ with layout.guarded():
         st.caption("Where a line steps, the answer hinges on the threshold; hover for the share of resamples that "
                    "agree. The dotted line is the chosen rule.")
 
-    with sure_box:
-        st.subheader("How sure: the bootstrap over trips")
-        chart(figures.recommendation_figure(answer) if rule.kind == "npv"
-              else bootstrap_chart(rule.name, driver, resamples, seed), file_stem("bootstrap", rule.name, driver),
-              pd.concat([f.by_motor.assign(driving=d) for d, f in answer.drivings.items()], ignore_index=True),
-              key="bootstrap")
+    if sure_box.open:
+        with sure_box:
+            st.caption("The bootstrap over trips: how often each motor is the answer when each driver's trips are "
+                       "drawn again.")
+            chart(figures.recommendation_figure(answer) if rule.kind == "npv"
+                  else bootstrap_chart(rule.name, driver, resamples, seed), file_stem("bootstrap", rule.name, driver),
+                  pd.concat([f.by_motor.assign(driving=d) for d, f in answer.drivings.items()], ignore_index=True),
+                  key="bootstrap")
 
-    with table_box:
-        st.subheader("Per driver")
-        rules = [rule, *(compute.rule(name) for name in TABLE_RULES if name != rule.name)]
-        st.dataframe(per_driver_table(rules), hide_index=True, key="per_driver")
-        st.caption("In brackets: the share of resamples giving the same motor. A driver with few trips is "
-                   "resampled from few trips; with one trip the answer is certain only in this narrow sense.")
+    rules = [rule, *(compute.rule(name) for name in TABLE_RULES if name != rule.name)]
+    if table_box.open:
+        with table_box:
+            st.dataframe(per_driver_table(rules), hide_index=True, key="per_driver")
+            st.caption("In brackets: the share of resamples giving the same motor. A driver with few trips is "
+                       "resampled from few trips; with one trip the answer is certain only in this narrow sense.")
 
-    with robust_box:
-        st.subheader("How robust to the model's estimates")
-        if compute.sensitivity_stamp() is None:
-            st.info("No sensitivity results yet: `python -m hevcore sweep scenarios/sensitivity.toml` writes them to "
-                    "`data/results/sensitivity/`. Then this section shows how far each estimate moves the mean "
-                    "saving at 12 kW (a tornado, human beside automated) and which estimates change the "
-                    "recommended motor.", icon=":material/info:")
-        else:
-            try:
-                spread, tornado_figure = tornado_chart(compute.sensitivity_stamp())
-                chart(tornado_figure, file_stem("tornado"), spread, key="tornado")
-                changes_table(rules, "changes")
-            except HevcoreError as exc:
-                st.warning(f"The sensitivity results cannot be read: {layout.sentence(str(exc))}")
+    if robust_box.open:
+        with robust_box:
+            st.caption("How far each of the model's estimates moves the answer: the sensitivity sweep.")
+            if compute.sensitivity_stamp() is None:
+                st.info("No sensitivity results yet: `python -m hevcore sweep scenarios/sensitivity.toml` writes them "
+                        "to `data/results/sensitivity/`. Then this tab shows how far each estimate moves the mean "
+                        "saving at 12 kW (a tornado, human beside automated) and which estimates change the "
+                        "recommended motor.", icon=":material/info:")
+            else:
+                try:
+                    spread, tornado_figure = tornado_chart(compute.sensitivity_stamp())
+                    chart(tornado_figure, file_stem("tornado"), spread, key="tornado")
+                    changes_table(rules, "changes")
+                except HevcoreError as exc:
+                    st.warning(f"The sensitivity results cannot be read: {layout.sentence(str(exc))}")
 
-    if rule_name != "npv":
+    if rule_name != "npv" and money_box.open:
         with money_box:
             economics_fragment()
     choices.finish()

@@ -10,9 +10,10 @@ Three timings against their targets, each repeated, reported as medians:
   adds loading the page and starting a session, is reported beside it;
 * upload sweep: a 20-minute log uploaded on Your drive, from handing over the file to the sweep's plots drawn
   (its twin plus 14 solves; target 10 s);
-* which motor: the Which motor? page's four figures drawn after a fresh server answers, as for the results page
-  (target 3 s), and in an open page a new fuel price typed in, from Enter to the run finished and painted
-  (target 0.5 s);
+* which motor: the Which motor? page's first view (its answer, decision curve and bootstrap) drawn after a fresh
+  server answers, as for the results page (target 3 s), then in the same page the first opening of its How robust
+  and At what cost tabs, each from the click to its figures drawn (reported beside it); and in an open page on the
+  At what cost tab a new fuel price typed in, from Enter to the run finished and painted (target 0.5 s);
 * how it works: in a server whose kernels are loaded, the How it works page opened on a 20-minute trip nobody has
   solved yet, from navigation to its four figures drawn (five restricted solves, the energy flows and the solve
   that keeps its cost-to-go; target 3 s), and in the open page the second slider moved one second with the arrow
@@ -39,6 +40,7 @@ import statistics
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
 from urllib.parse import urlencode
 
@@ -54,9 +56,11 @@ TARGETS_S = {"results_page_first_load_s": 3.0, "new_trace_s": 1.0, "upload_sweep
              "cold_trace_after_20s_s": 3.0, "cold_trace_at_once_s": 12.0}
 COLD_DELAY_S = 20.0
 """How long after the health check the first visitor opens the Trip explorer in the first cold timing."""
-WHICH_MOTOR_PLOTS = 5
-"""Figures of the Which motor? page with the shipped sensitivity results (decision curve, bootstrap, the tornado of
-the estimates, two of economics)."""
+WHICH_MOTOR_PLOTS = 2
+"""Figures of the Which motor? page's first view: the decision curve and, in the tab open at first, the bootstrap."""
+WHICH_MOTOR_TABS = {"How robust": 2, "At what cost": 3}
+"""Which motor?'s figures with each of the tabs timed open: the decision curve and the tab's own (with the shipped
+sensitivity results the tornado of the estimates; two of economics)."""
 MOTOR_SIZING_PLOTS = 4
 """Motor sizing's figures: the combined saving, the per-driver view, the saving under a real-time controller
 beside the optimum's, and the controller gap."""
@@ -65,7 +69,8 @@ HOW_IT_WORKS_PLOTS = 4
 controls weighed at one second)."""
 CONTROL_MAX_S = 1.0
 """Every control change, once its solves are cached, ends within this."""
-CONTEXT = ("results_page_first_load_new_browser_s", "new_trip_link_s")
+CONTEXT = ("results_page_first_load_new_browser_s", "new_trip_link_s", "which_motor_robust_tab_first_s",
+           "which_motor_cost_tab_first_s")
 """Reported beside the targets, for context, without a target of their own."""
 LOG_DIR = e2e.ROOT / "build" / "bench"
 PORT = e2e.free_port()
@@ -90,9 +95,9 @@ def warm_numba_cache() -> float:
 
 
 def results_page_first_load(open_page, repeat: int, name: str, page_name: str = "motor_sizing",
-                            plots: int = MOTOR_SIZING_PLOTS) -> list[float]:
+                            plots: int = MOTOR_SIZING_PLOTS, then: Callable | None = None) -> list[float]:
     """Seconds from a fresh server answering to a results page's figures drawn (Motor sizing's by default), over
-    ``repeat`` fresh servers."""
+    ``repeat`` fresh servers; ``then(page)``, if given, runs in each page once it is timed."""
     times = []
     for i in range(repeat):
         with e2e.running_server(LOG_DIR / f"{name}-{i}.log", port=PORT) as server:
@@ -100,9 +105,24 @@ def results_page_first_load(open_page, repeat: int, name: str, page_name: str = 
             page.goto(server.url + e2e.PAGE_PATHS[page_name])
             e2e.wait_for_plots(page, plots)
             times.append(time.monotonic() - server.started_s)
+            if then is not None:
+                then(page)
             assert not e2e.problems(page), e2e.problems(page)
             page.close()
     return times
+
+
+def which_motor_first_loads(open_page, repeat: int) -> tuple[list[float], dict[str, list[float]]]:
+    """Seconds from a fresh server answering to Which motor?'s first view drawn, over ``repeat`` fresh servers, and
+    in each the first opening of the tabs of ``WHICH_MOTOR_TABS``, from the click to their figures drawn."""
+    tabs: dict[str, list[float]] = {label: [] for label in WHICH_MOTOR_TABS}
+
+    def open_tabs(page) -> None:
+        for label, plots in WHICH_MOTOR_TABS.items():
+            tabs[label].append(e2e.rerun(page, _tab(page, label), plots))
+
+    first = results_page_first_load(open_page, repeat, "which-motor", "which_motor", WHICH_MOTOR_PLOTS, open_tabs)
+    return first, tabs
 
 
 def twenty_minute_trips(count: int, exclude_driver: str) -> list:
@@ -219,14 +239,15 @@ def first_visit_only(as_json: bool) -> int:
 def economic_changes(browser, server, repeat: int) -> list[float]:
     """In one open Which motor? page, type a new fuel price and press Enter: seconds until the run has finished
     and its figures are painted."""
+    plots = WHICH_MOTOR_TABS["At what cost"]
     page = browser.new_page()
-    page.goto(server.url + e2e.PAGE_PATHS["which_motor"])
-    e2e.wait_until_idle(page, plots=WHICH_MOTOR_PLOTS)
+    page.goto(server.url + e2e.PAGE_PATHS["which_motor"] + "?view=cost")
+    e2e.wait_until_idle(page, plots=plots)
     box = page.get_by_role("spinbutton", name="Fuel price ($/gal)")
     times = []
     for i in range(repeat):
         box.fill(f"{3.5 + 0.25 * i:g}")
-        times.append(e2e.rerun(page, lambda: box.press("Enter"), WHICH_MOTOR_PLOTS))
+        times.append(e2e.rerun(page, lambda: box.press("Enter"), plots))
         assert not e2e.problems(page), e2e.problems(page)
     page.close()
     return times
@@ -267,6 +288,10 @@ def _key(page, slider: str, key: str):
 
 def _click(page, group: str, name: str):
     return lambda: page.locator(f'[data-testid="{group}"]').get_by_text(name, exact=True).first.click()
+
+
+def _tab(page, label: str):
+    return page.get_by_role("tab", name=label).click
 
 
 def _controls(page, name: str, upload_path: Path) -> list[tuple[str, object, int]]:
@@ -385,8 +410,9 @@ def main(argv: list[str] | None = None) -> int:
             timings["results_page_first_load_s"] = results_page_first_load(returning.new_page, args.repeat, "results")
             timings["results_page_first_load_new_browser_s"] = results_page_first_load(
                 lambda: browser.new_page(viewport=viewport), args.repeat, "results-new-browser")
-            timings["which_motor_first_load_s"] = results_page_first_load(
-                returning.new_page, args.repeat, "which-motor", "which_motor", WHICH_MOTOR_PLOTS)
+            timings["which_motor_first_load_s"], tabs = which_motor_first_loads(returning.new_page, args.repeat)
+            timings["which_motor_robust_tab_first_s"] = tabs["How robust"]
+            timings["which_motor_cost_tab_first_s"] = tabs["At what cost"]
             timings["cold_trace_after_20s_s"] = [cold_first_trace(returning.new_page, COLD_DELAY_S, "cold-20s")]
             timings["cold_trace_at_once_s"] = [cold_first_trace(returning.new_page, 0.0, "cold-at-once")]
             report["upload_minutes"] = [round(c.stats.duration_s / 60, 1)

@@ -3,8 +3,9 @@
 Every choice is a widget with a fixed key shared by all pages (``driver``, ``trip``, ``motor``, ...) and
 ``persist_state="session"``, so Streamlit keeps its value when the user moves to a page without it and back.
 The URL holds the current page's choices: a link sets them when the session starts, and after the widgets are
-drawn the URL is rewritten to hold exactly what the page shows. A link's parameter that the page does not use, or
-a value it cannot use, gives a one-line note and the default.
+drawn the URL is rewritten to hold exactly what the page shows, and the choices of its parts not drawn in this run
+(a closed tab) as the link holds them. A link's parameter that the page does not use, or a value it cannot use,
+gives a one-line note and the default (a value for a part not drawn, once that part is drawn).
 
 Widgets are not bound to the URL by Streamlit (``bind="query-params"``): that would write a choice's display
 label into the link (``?trip=trip 2, 2007-05-21 15:32 · 20 min · 5.1 km``) and drop a bad value without a word.
@@ -36,6 +37,8 @@ class Choices:
         self.notes: list[str] = []
         self.link = {key: st.query_params[key] for key in st.query_params}
         self.url: dict[str, str] = {}
+        self.drawn: set[str] = set()
+        """The parameters of the choices drawn in this run (``keep``)."""
         self._slot = st.container()  # notes about the link go here, above the page's content
         for key, raw in self.link.items():
             if key not in self.params:
@@ -81,6 +84,7 @@ class Choices:
         defaults)."""
         if key not in self.params:
             return
+        self.drawn.add(key)
         if text is None:
             self.url.pop(key, None)  # a fragment's rerun may bring a setting back to its default
         else:
@@ -137,9 +141,12 @@ class Choices:
 
     def write_url(self) -> None:
         """Make the URL hold the current choices (also from a fragment's rerun, which cannot show notes above the
-        page)."""
-        if {key: st.query_params[key] for key in st.query_params} != self.url:
-            st.query_params.from_dict(self.url)
+        page), keeping those of the page's parts not drawn in this run."""
+        now = {key: st.query_params[key] for key in st.query_params}
+        wanted = {**self.url, **{key: raw for key, raw in now.items()
+                                 if key in self.params and key not in self.drawn}}
+        if now != wanted:
+            st.query_params.from_dict(wanted)
 
 
 def one_of(raw: str, options: Iterable, what: str):

@@ -93,6 +93,19 @@ def test_every_figure_draws_its_tick_labels_without_measuring_them(entry):
             assert layout[name].get("ticklabeloverflow") == "allow", (entry.title, name)
 
 
+def test_no_page_writes_a_stray_string():
+    """Streamlit's magic writes a page script's bare string statements on the page: only the docstring may be one."""
+    import ast
+
+    for entry in PAGES:
+        tree = ast.parse((ROOT / entry.file).read_text(encoding="utf-8"))
+        strays = [node.lineno for node in ast.walk(tree)
+                  if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant)
+                  and isinstance(node.value.value, str) and node is not tree.body[0]
+                  and not any(node is f.body[0] for f in ast.walk(tree) if isinstance(f, ast.FunctionDef))]
+        assert strays == [], (entry.file, strays)
+
+
 def test_every_page_file_is_registered_once_at_its_old_address():
     files = sorted(p.name for p in (ROOT / "app_pages").glob("*.py"))
     assert sorted(Path(p.file).name for p in PAGES) == files
@@ -545,33 +558,51 @@ def test_components_maps_follow_the_motor_and_explain_the_curves():
 
 # --- which motor? -----------------------------------------------------------------------------------------------
 
-def test_which_motor_draws_every_section_with_the_default_rule():
+def test_which_motor_opens_on_the_answer_and_computes_only_the_open_tab():
     at = open_page("Which_motor")
     assert_clean(at)
     numbers = metrics(at)
     assert numbers["Motor for the human driver"] == "30 kW" and numbers["Motor for the automated car"] == "30 kW"
     assert numbers["Gain 12 to 40 kW, human driver"].endswith("points")
-    assert numbers["Largest NPV, automated car"].endswith("kW")
+    assert not any(label.startswith("Largest NPV") for label in numbers)  # the economics' tab is closed
     specs = charts(at)
-    assert len(specs) == 5  # decision curve, bootstrap, tornado of the estimates, NPV per motor, NPV-best by price
-    assert "recommended motor (kW)" in axis_titles(specs[0]) and "fuel price ($/L)" in axis_titles(specs[4])
+    assert len(specs) == 2  # decision curve, bootstrap
+    assert "recommended motor (kW)" in axis_titles(specs[0])
     assert {t["name"] for t in specs[0]["data"]} == {"human driver", "automated car"}
-    # The shipped sensitivity results: the tornado and the estimates that change the motor under the rule.
-    assert "change of the mean saving (points)" in axis_titles(specs[2])
-    assert {"low", "high"} <= {t["name"] for t in specs[2]["data"]}
-    assert not at.info
-    changes = [d.value for d in at.dataframe if "parameter" in d.value.columns]
-    # The page's threshold rules in their section; the npv rule's with the economics, which it depends on.
-    assert len(changes) == 2 and all(len(c) > 0 for c in changes)
-    assert set(changes[0]["rule"]) <= {"abs:1.5", "rel:95"} and set(changes[1]["rule"]) == {"npv"}
-    assert all((c["motor_kw"] != c["base_motor_kw"]).all() for c in changes)
-    assert len(at.dataframe) == 5  # per driver, changes, economics, npv per driver, npv changes
-    per_driver, npv_per_driver = (d.value for d in at.dataframe if "driver" in d.value.columns)
+    assert len(at.dataframe) == 0 and not [box for box in at.number_input if box.key.startswith("econ_")]
+    assert [t.label for t in at.tabs] == ["How sure", "Per driver", "How robust", "At what cost"]
+    assert at.query_params["rule"] == "abs:1.5" and at.query_params["driver"] == "all"
+    assert "view" not in at.query_params and "fuel_usd_per_gal" not in at.query_params  # defaults stay out
+
+
+def test_which_motor_tabs_draw_their_sections():
+    drivers = open_page("Which_motor", view="drivers")
+    assert_clean(drivers)
+    (per_driver,) = (d.value for d in drivers.dataframe)
     assert "human · abs:1.5" in per_driver.columns and "automated · rel:95" in per_driver.columns
+    assert drivers.query_params["view"] == "drivers"
+    robust = open_page("Which_motor", view="robust")
+    assert_clean(robust)
+    specs = charts(robust)
+    assert len(specs) == 2  # the decision curve and the tornado of the estimates
+    # The shipped sensitivity results: the tornado and the estimates that change the motor under the rules.
+    assert "change of the mean saving (points)" in axis_titles(specs[1])
+    assert {"low", "high"} <= {t["name"] for t in specs[1]["data"]}
+    assert not robust.info
+    (changes,) = (d.value for d in robust.dataframe)
+    assert len(changes) > 0 and set(changes["rule"]) <= {"abs:1.5", "rel:95"}
+    assert (changes["motor_kw"] != changes["base_motor_kw"]).all()
+    cost = open_page("Which_motor", view="cost")
+    assert_clean(cost)
+    assert metrics(cost)["Largest NPV, automated car"].endswith("kW")
+    specs = charts(cost)
+    assert len(specs) == 3 and "fuel price ($/L)" in axis_titles(specs[2])  # and NPV per motor, NPV-best by price
+    assert len(cost.dataframe) == 3  # economics, npv per driver, npv changes
+    npv_per_driver = next(d.value for d in cost.dataframe if "driver" in d.value.columns)
     assert list(npv_per_driver.columns) == ["driver", "trips", "human · npv", "automated · npv"]
     assert list(npv_per_driver["driver"]) == list(per_driver["driver"])
-    assert at.query_params["rule"] == "abs:1.5" and at.query_params["driver"] == "all"
-    assert "fuel_usd_per_gal" not in at.query_params  # defaults stay out of the link
+    npv_changes = next(d.value for d in cost.dataframe if "parameter" in d.value.columns)
+    assert set(npv_changes["rule"]) == {"npv"} and (npv_changes["motor_kw"] != npv_changes["base_motor_kw"]).all()
 
 
 def test_which_motor_rule_and_driver_change_the_answer():
@@ -586,7 +617,7 @@ def test_which_motor_rule_and_driver_change_the_answer():
 
 
 def test_which_motor_an_economic_input_changes_the_npv_answer():
-    at = open_page("Which_motor")
+    at = open_page("Which_motor", view="cost")
     before = metrics(at)
     at.number_input(key="econ_fuel_usd_per_l").set_value(12.0).run()
     assert_clean(at)
@@ -614,12 +645,25 @@ def test_which_motor_link_sets_the_view_and_bad_values_give_notes():
     assert at.number_input(key="seed").value == 4.0
     assert at.number_input(key="econ_motor_usd_per_kw").value == 3.3  # DOE's case
     assert "npv" in texts(at.caption)
-    bad = open_page("Which_motor", rule="biggest", resamples="7", fuel_usd_per_gal="-1")
+    assert metrics(at)["Largest NPV, automated car"].endswith("kW")  # the npv rule's answer needs the economics
+    assert at.query_params["fuel_usd_per_gal"] == "5" and "view" not in at.query_params
+    # The economics of a link stay in it while their tab is closed, and apply once it opens.
+    closed = open_page("Which_motor", fuel_usd_per_gal="5")
+    assert_clean(closed)
+    assert closed.query_params["fuel_usd_per_gal"] == "5" and not any(m.startswith("Largest") for m in metrics(closed))
+    closed.session_state["which_motor_view"] = "At what cost"
+    closed.run()
+    assert_clean(closed)
+    assert closed.number_input(key="econ_fuel_usd_per_l").value == 5.0 and closed.query_params["view"] == "cost"
+    bad = open_page("Which_motor", rule="biggest", resamples="7", fuel_usd_per_gal="-1", view="money")
     assert_clean(bad)
     text = texts(bad.warning)
-    for part in ("rule=biggest", "resamples=7", "fuel_usd_per_gal=-1"):
+    for part in ("rule=biggest", "resamples=7", "view=money"):
         assert part in text
-    assert bad.selectbox(key="rule").value == "abs:1.5"
+    assert bad.selectbox(key="rule").value == "abs:1.5" and len(charts(bad)) == 2
+    assert "fuel_usd_per_gal=-1" not in text  # its tab is closed: the value is not used, and is reported when it is
+    bad_cost = open_page("Which_motor", fuel_usd_per_gal="-1", view="cost")
+    assert "fuel_usd_per_gal=-1" in texts(bad_cost.warning)
 
 
 def test_which_motor_shows_the_tornado_when_sensitivity_results_exist(tmp_path, monkeypatch):
@@ -629,15 +673,15 @@ def test_which_motor_shows_the_tornado_when_sensitivity_results_exist(tmp_path, 
     folder = tmp_path / "sensitivity"
     write_sweep_folder(folder, *sensitivity_tables())
     monkeypatch.setattr(paths, "SENSITIVITY_DIR", folder)
-    at = open_page("Which_motor")
+    at = open_page("Which_motor", view="robust")
     assert_clean(at)
     specs = charts(at)
-    assert len(specs) == 5
-    tornado = specs[2]
+    assert len(specs) == 2
+    tornado = specs[1]
     assert {t["name"] for t in tornado["data"]} == {"low", "high", "on"}
     assert "change of the mean saving (points)" in axis_titles(tornado)
     assert not at.info
-    changed = at.dataframe[1].value  # per driver, changes, economics
+    changed = at.dataframe[0].value
     assert set(changed["parameter"]) == {"engine.fuel_cut_off", "motor.loss_shares.iron"}
 
 

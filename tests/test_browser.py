@@ -27,8 +27,11 @@ pytestmark = pytest.mark.browser
 SHOTS = e2e.ROOT / "build" / "screenshots"
 WIDE = {"width": 1400, "height": 1000}
 EXPECTED_PLOTS = {"home": 0, "trip_explorer": 1, "motor_sizing": 4, "savings_by_source": 3,
-                  "velocity_smoothing": 3, "components": 4, "your_drive": 0, "which_motor": 5,
+                  "velocity_smoothing": 3, "components": 4, "your_drive": 0, "which_motor": 2,
                   "how_it_works": 4}
+WHICH_MOTOR_TABS = {"How sure": 2, "Per driver": 1, "How robust": 2, "At what cost": 3}
+"""Which motor?'s figures with each tab open: the decision curve and the tab's own (the bootstrap, none, the tornado
+of the estimates, two of economics)."""
 
 
 @pytest.fixture(scope="module")
@@ -281,13 +284,34 @@ def test_bad_upload_gives_a_clear_message(browser, server, tmp_path):
         page.close()
 
 
+def test_which_motor_tabs_open_their_sections_and_the_link_follows(browser, server):
+    page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], driver="D1")
+    views = {"Per driver": "drivers", "How robust": "robust", "At what cost": "cost"}
+    try:
+        for label, plots in (*list(WHICH_MOTOR_TABS.items())[1:], ("How sure", 2)):
+            page.get_by_role("tab", name=label).click()
+            # The run writes the tab into the link; a quick run can end before the page shows it running.
+            page.wait_for_function("view => (new URL(location.href)).searchParams.get('view') === view",
+                                   arg=views.get(label))
+            e2e.wait_until_idle(page, plots)
+            assert e2e.problems(page) == [], server.log()[-3000:]
+            assert e2e.figure_count(page) == plots, label
+            assert link(page)["driver"] == "D1"
+            if label != "How sure":
+                e2e.full_height_screenshot(page, SHOTS / f"journey_which_motor_{link(page)['view']}.png")
+        assert page.get_by_role("spinbutton", name="Fuel price ($/gal)").count() == 0  # closed: not computed
+    finally:
+        page.close()
+
+
 def test_which_motor_economic_input_changes_the_answer(browser, server):
-    page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], rule="npv")
+    cost = WHICH_MOTOR_TABS["At what cost"]
+    page = visit(browser, server, "which_motor", cost, rule="npv", view="cost")
     try:
         before = numbers(page)
         box = page.get_by_role("spinbutton", name="Fuel price ($/gal)")
         box.fill("6")
-        e2e.rerun(page, lambda: box.press("Enter"), EXPECTED_PLOTS["which_motor"])
+        e2e.rerun(page, lambda: box.press("Enter"), cost)
         assert e2e.problems(page) == [], server.log()[-3000:]
         assert numbers(page) != before
         assert link(page)["fuel_usd_per_gal"] == "6" and link(page)["rule"] == "npv"
@@ -300,7 +324,8 @@ def test_which_motor_economic_input_under_a_threshold_rule_keeps_the_link(browse
     """Under a threshold rule an economic input reruns the economics alone (a fragment): the answers above stay,
     the largest NPV changes, and the link keeps every choice with the new price, and drops it back at the
     default."""
-    page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], driver="D1")
+    cost = WHICH_MOTOR_TABS["At what cost"]
+    page = visit(browser, server, "which_motor", cost, driver="D1", view="cost")
     try:
         def metrics() -> list[str]:
             return page.locator('[data-testid="stMetric"]').all_inner_texts()
@@ -308,15 +333,15 @@ def test_which_motor_economic_input_under_a_threshold_rule_keeps_the_link(browse
         before = metrics()
         box = page.get_by_role("spinbutton", name="Fuel price ($/gal)")
         box.fill("9")
-        e2e.rerun(page, lambda: box.press("Enter"), EXPECTED_PLOTS["which_motor"])
+        e2e.rerun(page, lambda: box.press("Enter"), cost)
         assert e2e.problems(page) == [], server.log()[-3000:]
         after = metrics()
         assert after[:4] == before[:4]  # the motors and gains under abs:1.5
         assert after[4:] != before[4:]  # the largest NPV
         kept = link(page)
-        assert (kept["driver"], kept["rule"], kept["fuel_usd_per_gal"]) == ("D1", "abs:1.5", "9")
+        assert (kept["driver"], kept["rule"], kept["fuel_usd_per_gal"], kept["view"]) == ("D1", "abs:1.5", "9", "cost")
         box.fill("3.3")
-        e2e.rerun(page, lambda: box.press("Enter"), EXPECTED_PLOTS["which_motor"])
+        e2e.rerun(page, lambda: box.press("Enter"), cost)
         assert "fuel_usd_per_gal" not in link(page) and link(page)["driver"] == "D1"
         assert metrics() == before
     finally:
