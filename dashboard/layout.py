@@ -51,7 +51,14 @@ def page(title: str, intro: str | None = None, charts: bool = False) -> None:
         # control change a plot. The slot itself stays, so that the elements after it keep their places.
         slot = st.empty()
         if not st.session_state.get(PRELOADED):
-            slot.plotly_chart(PRELOAD_FIGURE, key="_plotly_preload")
+            try:
+                slot.plotly_chart(PRELOAD_FIGURE, key="_plotly_preload")
+            except AttributeError:
+                # Plotly's checks of a figure look for pandas among the loaded modules without importing it, and fail
+                # on it half initialised while another session's run is importing it (several visitors at once on a
+                # fresh server). Importing it waits for that import to finish.
+                import pandas  # noqa: F401
+                slot.plotly_chart(PRELOAD_FIGURE, key="_plotly_preload")
             st.session_state[PRELOAD] = slot
             st.session_state[PRELOADED] = True
 

@@ -451,6 +451,8 @@ def test_infeasible_settings_give_a_clear_message(browser, server):
 
 def _solve_in_own_browser(url: str) -> tuple[float, list[str]]:
     """One user: their own Chromium opening a trip nobody has solved yet; seconds until drawn, and problems."""
+    from playwright.sync_api import TimeoutError as PlaywrightTimeout
+
     with e2e.chromium() as own:
         page = own.new_page(viewport={"width": 1280, "height": 1600})
         started = time.perf_counter()
@@ -458,8 +460,13 @@ def _solve_in_own_browser(url: str) -> tuple[float, list[str]]:
         e2e.wait_until_idle(page, plots=1, timeout_ms=120_000)
         elapsed = time.perf_counter() - started
         found = e2e.problems(page)
-        if page.get_by_text("Braking energy recovered").count() != 2:
-            found.append("key numbers missing")
+        numbers = page.get_by_text("Braking energy recovered")
+        try:  # four browsers and four solves on two cores: a page may look idle a moment before its last run
+            numbers.nth(1).wait_for(timeout=30_000)
+        except PlaywrightTimeout:
+            pass
+        if numbers.count() != 2:
+            found.append(f"key numbers missing: {numbers.count()} of 2")
         return elapsed, found
 
 
