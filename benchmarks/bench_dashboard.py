@@ -56,11 +56,10 @@ TARGETS_S = {"results_page_first_load_s": 3.0, "new_trace_s": 1.0, "upload_sweep
              "cold_trace_after_20s_s": 3.0, "cold_trace_at_once_s": 12.0}
 COLD_DELAY_S = 20.0
 """How long after the health check the first visitor opens the Trip explorer in the first cold timing."""
-WHICH_MOTOR_PLOTS = 2
+WHICH_MOTOR_PLOTS = e2e.WHICH_MOTOR_TABS["How sure"]
 """Figures of the Which motor? page's first view: the decision curve and, in the tab open at first, the bootstrap."""
-WHICH_MOTOR_TABS = {"How robust": 2, "At what cost": 3}
-"""Which motor?'s figures with each of the tabs timed open: the decision curve and the tab's own (with the shipped
-sensitivity results the tornado of the estimates; two of economics)."""
+TIMED_TABS = ("How robust", "At what cost")
+"""Which motor?'s tabs whose first opening is timed (their figures: ``e2e.WHICH_MOTOR_TABS``)."""
 MOTOR_SIZING_PLOTS = 4
 """Motor sizing's figures: the combined saving, the per-driver view, the saving under a real-time controller
 beside the optimum's, and the controller gap."""
@@ -114,12 +113,12 @@ def results_page_first_load(open_page, repeat: int, name: str, page_name: str = 
 
 def which_motor_first_loads(open_page, repeat: int) -> tuple[list[float], dict[str, list[float]]]:
     """Seconds from a fresh server answering to Which motor?'s first view drawn, over ``repeat`` fresh servers, and
-    in each the first opening of the tabs of ``WHICH_MOTOR_TABS``, from the click to their figures drawn."""
-    tabs: dict[str, list[float]] = {label: [] for label in WHICH_MOTOR_TABS}
+    in each the first opening of the tabs of ``TIMED_TABS``, from the click to their figures drawn."""
+    tabs: dict[str, list[float]] = {label: [] for label in TIMED_TABS}
 
     def open_tabs(page) -> None:
-        for label, plots in WHICH_MOTOR_TABS.items():
-            tabs[label].append(e2e.rerun(page, _tab(page, label), plots))
+        for label in TIMED_TABS:
+            tabs[label].append(e2e.rerun(page, _tab(page, label), e2e.WHICH_MOTOR_TABS[label]))
 
     first = results_page_first_load(open_page, repeat, "which-motor", "which_motor", WHICH_MOTOR_PLOTS, open_tabs)
     return first, tabs
@@ -239,7 +238,7 @@ def first_visit_only(as_json: bool) -> int:
 def economic_changes(browser, server, repeat: int) -> list[float]:
     """In one open Which motor? page, type a new fuel price and press Enter: seconds until the run has finished
     and its figures are painted."""
-    plots = WHICH_MOTOR_TABS["At what cost"]
+    plots = e2e.WHICH_MOTOR_TABS["At what cost"]
     page = browser.new_page()
     page.goto(server.url + e2e.PAGE_PATHS["which_motor"] + "?view=cost")
     e2e.wait_until_idle(page, plots=plots)

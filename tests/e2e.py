@@ -45,6 +45,9 @@ GLOSSARY = '[data-testid="stPopover"]'
 
 PAGE_PATHS = {Path(p.file).stem.lower(): p.url_path if i else "" for i, p in enumerate(PAGES)}
 """URL path of each page by a short name (``trip_explorer``: ``Trip_explorer``; ``home``: the root)."""
+WHICH_MOTOR_TABS = {"How sure": 2, "Per driver": 1, "How robust": 2, "At what cost": 3}
+"""Which motor?'s figures with each tab open: the decision curve and the tab's own (the bootstrap, none, the tornado
+of the estimates with the shipped sensitivity results, two of economics)."""
 
 
 def missing_requirements() -> str | None:

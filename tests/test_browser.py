@@ -29,9 +29,6 @@ WIDE = {"width": 1400, "height": 1000}
 EXPECTED_PLOTS = {"home": 0, "trip_explorer": 1, "motor_sizing": 4, "savings_by_source": 3,
                   "velocity_smoothing": 3, "components": 4, "your_drive": 0, "which_motor": 2,
                   "how_it_works": 4}
-WHICH_MOTOR_TABS = {"How sure": 2, "Per driver": 1, "How robust": 2, "At what cost": 3}
-"""Which motor?'s figures with each tab open: the decision curve and the tab's own (the bootstrap, none, the tornado
-of the estimates, two of economics)."""
 
 
 @pytest.fixture(scope="module")
@@ -288,7 +285,7 @@ def test_which_motor_tabs_open_their_sections_and_the_link_follows(browser, serv
     page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], driver="D1")
     views = {"Per driver": "drivers", "How robust": "robust", "At what cost": "cost"}
     try:
-        for label, plots in (*list(WHICH_MOTOR_TABS.items())[1:], ("How sure", 2)):
+        for label, plots in (*list(e2e.WHICH_MOTOR_TABS.items())[1:], ("How sure", 2)):
             page.get_by_role("tab", name=label).click()
             # The run writes the tab into the link; a quick run can end before the page shows it running.
             page.wait_for_function("view => (new URL(location.href)).searchParams.get('view') === view",
@@ -305,7 +302,7 @@ def test_which_motor_tabs_open_their_sections_and_the_link_follows(browser, serv
 
 
 def test_which_motor_economic_input_changes_the_answer(browser, server):
-    cost = WHICH_MOTOR_TABS["At what cost"]
+    cost = e2e.WHICH_MOTOR_TABS["At what cost"]
     page = visit(browser, server, "which_motor", cost, rule="npv", view="cost")
     try:
         before = numbers(page)
@@ -324,7 +321,7 @@ def test_which_motor_economic_input_under_a_threshold_rule_keeps_the_link(browse
     """Under a threshold rule an economic input reruns the economics alone (a fragment): the answers above stay,
     the largest NPV changes, and the link keeps every choice with the new price, and drops it back at the
     default."""
-    cost = WHICH_MOTOR_TABS["At what cost"]
+    cost = e2e.WHICH_MOTOR_TABS["At what cost"]
     page = visit(browser, server, "which_motor", cost, driver="D1", view="cost")
     try:
         def metrics() -> list[str]:

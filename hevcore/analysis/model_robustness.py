@@ -79,7 +79,7 @@ def load_sensitivity(directory: str | Path = SENSITIVITY_DIR,
     read = schema.names if columns is None else [name for name in columns if name in schema.names]
     strings = [name for name in read if pa.types.is_string(schema.field(name).type)
                or pa.types.is_large_string(schema.field(name).type)]
-    rows = pq.read_table(directory, columns=read, read_dictionary=strings).to_pandas()
+    rows = pq.read_table(files, columns=read, read_dictionary=strings).to_pandas()
     return rows, variants.rename(columns={"why": "description"})
 
 
