@@ -35,7 +35,10 @@ from typing import NamedTuple
 
 import llvmlite.binding as llvm
 import numpy as np
-from numba import float32, njit, uintp
+from llvmlite import ir
+from numba import float32, njit, types, uintp
+from numba.core import cgutils
+from numba.extending import intrinsic
 
 from hevcore.components.grid_lookup import interp1_once
 
@@ -50,6 +53,8 @@ grid is relaxed over its whole stretch, the same points as every other level: le
 FRACTION_MARGIN = 1e-4
 """Cells are read by the one-cell path only where every landing fraction keeps this far from the cell's ends; single
 precision evaluates the fraction to about 1e-6 of a cell."""
+_NO_POWER_W = 1e300
+"""Above any battery power, W: finite, as the fast-math kernels assume every value is."""
 RUN_BLOCK = 16
 """The start landings are relaxed over runs of whole blocks of this many SoC points: a run costs more to start
 than relaxing a few points too many (exactly, so harmlessly)."""
@@ -58,6 +63,26 @@ _FAST = {"cache": True, "nogil": True, "fastmath": True, "error_model": "numpy",
          "_nrt": False, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
 """Compiled helpers: unchecked, without reference counting (they allocate nothing) and callable only from the
 kernels, which saves compiling a Python entry point for each."""
+
+
+@intrinsic
+def _least(typingctx, a, b):
+    """The smaller of two floats of one type, as LLVM's ``minnum`` (exact, as ``min``).
+
+    The relaxation loops store ``W = least(W, candidate)`` rather than ``min(W, candidate)``: from ``min`` LLVM
+    makes a store only where the candidate is smaller, vectorised as a masked store (``vmaskmovps``), cheap on
+    Intel cores and microcoded on AMD's (measured on an EPYC, Zen 3: the backward pass 99 ms against 62 ms, the same
+    cost-to-go bit for bit). ``minnum`` keeps the store whole.
+    """
+    if a != b or not isinstance(a, types.Float):
+        return None
+
+    def codegen(context, builder, signature, args):
+        kind = args[0].type
+        name = "llvm.minnum.f32" if kind == ir.FloatType() else "llvm.minnum.f64"
+        return builder.call(cgutils.get_or_insert_function(builder.module, ir.FunctionType(kind, [kind, kind]),
+                                                           name), args)
+    return a(a, b), codegen
 
 
 @contextmanager
@@ -94,10 +119,11 @@ class _Landing(NamedTuple):
 
 
 class _Scratch(NamedTuple):
-    """Work arrays of ``relax``: displacements at the segments' points (3 S, J), quadratic fits (S, 6, J),
-    dominating levels (J), the first grid point each level is relaxed at (J), the runs of grid points to relax
-    (n_soc, 2) and where starting wins (n_soc)."""
+    """Work arrays of ``relax``: the battery power of every level (J), displacements at the segments' points (3 S,
+    J), quadratic fits (S, 6, J), dominating levels (J), the first grid point each level is relaxed at (J), the runs
+    of grid points to relax (n_soc, 2) and where starting wins (n_soc)."""
 
+    power: np.ndarray
     disp: np.ndarray
     fit: np.ndarray
     dominator: np.ndarray
@@ -139,8 +165,9 @@ def backward_work(inputs, cells) -> BackwardWork:
     terminal = value[n_steps * layer:].reshape(n_gears * n_modes, width)
     terminal[:] = INFEASIBLE
     terminal[:, PAD + grid.target_index:PAD + n_soc] = 0.0
-    scratch = _Scratch(np.empty((3 * n_seg, n_levels)), np.empty((n_seg, 6, n_levels)), np.empty(n_levels, np.int64),
-                       np.empty(n_levels, np.int64), np.empty((n_soc, 2), np.int64), np.empty(n_soc, np.uint8))
+    scratch = _Scratch(np.empty(n_levels), np.empty((3 * n_seg, n_levels)), np.empty((n_seg, 6, n_levels)),
+                       np.empty(n_levels, np.int64), np.empty(n_levels, np.int64), np.empty((n_soc, 2), np.int64),
+                       np.empty(n_soc, np.uint8))
     return BackwardWork(value, np.full(layer, INFEASIBLE, np.float32), np.full(layer, INFEASIBLE, np.float32),
                         np.zeros(layer, np.float32), np.full(width, INFEASIBLE, np.float32),
                         np.zeros((n_gears, n_modes), np.bool_), np.empty((n_gears, n_soc), np.float32), scratch)
@@ -185,7 +212,7 @@ def _one_cell(w, w0, future, ramp, level, a, t0, t1):
         i = uintp(n)
         u = ramp[r0 + i]
         frac = frac0 - u * (b1 + u * b2)
-        w[out + i] = min(w[out + i], f32 + v[src + i] + frac * dv[dif + i])
+        w[out + i] = _least(w[out + i], f32 + v[src + i] + frac * dv[dif + i])
 
 
 @njit(**_FAST)
@@ -208,7 +235,7 @@ def _one_cell_pair(w, w0, future, ramp, level, other, a, t0, t1):
         fr = frac1 - u * (d1 + u * d2)
         x = f32 + v[src + i] + frac * dv[dif + i]
         y = g32 + v[src2 + i] + fr * dv[dif2 + i]
-        w[out + i] = min(w[out + i], min(x, y))
+        w[out + i] = _least(w[out + i], _least(x, y))
 
 
 @njit(**_FAST)
@@ -227,12 +254,15 @@ def _three_cells(w, w0, future, ramp, level, a, t0, t1):
         i = uintp(n)
         u = ramp[r0 + i]
         frac = frac0 - u * (b1 + u * b2)
-        c = v[src + i + one] + frac * dv[dif + i + one]
+        # Every load unconditional, only values chosen: loads under the conditions become per-lane gathers.
+        mid, top = v[src + i + one], v[src + i + two]
+        below, here, above = dv[dif + i], dv[dif + i + one], dv[dif + i + two]
+        c = mid + frac * here
         # From the cell's top end, not v_below + (frac + 1) dv: next to an infeasible cell frac + 1 rounds to 1 in
         # single precision and the cost-to-go would cancel to nothing.
-        c = v[src + i + one] + frac * dv[dif + i] if frac < naught else c
-        c = v[src + i + two] + (frac - unit) * dv[dif + i + two] if frac >= unit else c
-        w[out + i] = min(w[out + i], f32 + c)
+        c = mid + frac * below if frac < naught else c
+        c = top + (frac - unit) * above if frac >= unit else c
+        w[out + i] = _least(w[out + i], f32 + c)
 
 
 @njit(**_FAST)
@@ -268,21 +298,20 @@ def _point_by_point(w, w0, future, f, p, cells, scale, t_first, t_stop):
 
 
 @njit(**_FAST)
-def _displacements(out, power, landing, cells, scale, q_lo, q_hi):
-    """out[3 q + c, j]: displacement of level j at the start, middle and end (c = 0, 1, 2) of segments
-    q_lo <= q < q_hi, and at the window's top (the last segment's end) in any case.
+def _displacements(out, power, n_lev, cells, scale, q_lo, q_hi):
+    """out[3 q + c, j]: displacement of level j, drawing ``power[j]`` (W), at the start, middle and end (c = 0, 1, 2)
+    of segments q_lo <= q < q_hi, and at the window's top (the last segment's end) in any case.
 
     One loop over levels per point, so that the square roots and divisions vectorise.
     """
-    k, g, m = landing.k, landing.g, landing.m
     seg = cells.segments
     n_seg = seg.shape[0]
     for row in range(3 * q_lo, 3 * n_seg):
         if row < 3 * q_hi or row == 3 * n_seg - 1:
             t = seg[row // 3, row % 3]
             u, rd, rc = cells.ocv_v[t], cells.discharge_resistance_ohm[t], cells.charge_resistance_ohm[t]
-            for j in range(landing.levels):
-                p = power[k, g, m, j] + landing.extra_power_w
+            for j in range(n_lev):
+                p = power[j]
                 r = rd if p >= 0.0 else rc
                 out[row, j] = scale * 2.0 * p / (u + np.sqrt(max(u * u - 4.0 * p * r, 0.0)))
 
@@ -317,12 +346,15 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
         q_lo += 1
     while seg[q_hi - 1, 0] >= t_stop:
         q_hi -= 1
-    _displacements(disp, power, landing, cells, scale, q_lo, q_hi)
-    _dominators(dominator, stages, landing, power_limits, v_falls)
+    drawn = scratch.power
+    for j in range(n_lev):
+        drawn[j] = power[k, g, m, j] + extra
+    _displacements(disp, drawn, n_lev, cells, scale, q_lo, q_hi)
+    _dominators(dominator, fuel[k, g, m], drawn, n_lev, power_limits, v_falls)
     _fits(fit, disp, cells, n_lev, q_lo, q_hi)
     first = scratch.first
     for j in range(n_lev):
-        p = power[k, g, m, j] + extra
+        p = drawn[j]
         first[j] = t_first
         if (p > p_max_all) | (p < p_min_all):
             # Near the current limits some grid points cannot take p at all; rare, so done exactly.
@@ -330,7 +362,7 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
                 _point_by_point(w, w0, future, fuel[k, g, m, j], p, cells, scale, runs[r, 0], runs[r, 1])
             first[j] = n_soc
         elif dominator[j] >= 0:
-            if power[k, g, m, dominator[j]] + extra >= 0.0:
+            if drawn[dominator[j]] >= 0.0:
                 first[j] = n_soc
             else:
                 # The dominator overshoots the top where t - d(t) > n_soc - 1; two cells of margin cover the slow
@@ -380,37 +412,36 @@ def _level(fuel, disp, fit, landing, q, j):
 
 
 @njit(**_FAST)
-def _dominators(dominator, stages, landing, power_limits, v_falls):
-    """dominator[j]: a level with no more fuel and no more power than level j (and less of one), or -1.
+def _dominators(dominator, fuel, power, n_lev, power_limits, v_falls):
+    """dominator[j]: a level with no more fuel and no more power than level j (and less of one), or -1; ``fuel``
+    and ``power`` are the landing's levels (g, and W with any extra power).
 
     Fuel never rises with the level (more motor torque, less engine torque), so the levels above j burn no more:
     one downward sweep keeps the least power above. Levels of equal fuel (the engine at its fuel floor or closed
     throttle) dominate each other by power, found by an upward sweep. Only levels within the current limits at
     every SoC may dominate, and nothing is dominated unless the cost-to-go row never rises (``v_falls``).
     """
-    fuel, power = stages.fuel_g, stages.battery_power_w
-    k, g, m, n_lev, extra = landing
     p_max_all, p_min_all = power_limits
     for j in range(n_lev):
         dominator[j] = -1
     if not v_falls or n_lev < 2:
         return
-    best = -1
+    # The power of the best level so far, above any while there is none: no comparison needs to test for it (and a
+    # level of equal power would only be given the dominator -1 it has).
+    best, best_p = -1, _NO_POWER_W
     for j in range(n_lev - 1, -1, -1):
-        p = power[k, g, m, j] + extra
-        if best >= 0 and power[k, g, m, best] + extra <= p:
-            dominator[j] = best
-        if (p <= p_max_all) & (p >= p_min_all) & (best < 0 or p < power[k, g, m, best] + extra):
-            best = j
-    run_start, run_best = 0, -1
+        p = power[j]
+        dominator[j] = best if best_p <= p else dominator[j]
+        take = (p <= p_max_all) & (p >= p_min_all) & (p < best_p)
+        best, best_p = (j, p) if take else (best, best_p)
+    run_fuel, run_best, run_p = fuel[0], -1, _NO_POWER_W
     for j in range(n_lev):
-        if fuel[k, g, m, j] != fuel[k, g, m, run_start]:
-            run_start, run_best = j, -1
-        p = power[k, g, m, j] + extra
-        if dominator[j] < 0 and run_best >= 0 and power[k, g, m, run_best] + extra < p:
-            dominator[j] = run_best
-        if (p <= p_max_all) & (p >= p_min_all) & (run_best < 0 or p < power[k, g, m, run_best] + extra):
-            run_best = j
+        if fuel[j] != run_fuel:
+            run_fuel, run_best, run_p = fuel[j], -1, _NO_POWER_W
+        p = power[j]
+        dominator[j] = run_best if (dominator[j] < 0) & (run_p < p) else dominator[j]
+        take = (p <= p_max_all) & (p >= p_min_all) & (p < run_p)
+        run_best, run_p = (j, p) if take else (run_best, run_p)
 
 
 @njit(**_FAST)
@@ -571,7 +602,7 @@ def _best_off(best_off, w_run, alpha, mode_on, width, n_soc):
                 if not mode_on[m]:
                     base = uintp((g * n_modes + m) * width + PAD)
                     for i in range(n):
-                        best_off[gp, i] = min(best_off[gp, i], w_run[base + i] + pen)
+                        best_off[gp, i] = _least(best_off[gp, i], w_run[base + i] + pen)
 
 
 @njit(**_FAST)
