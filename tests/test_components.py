@@ -214,4 +214,7 @@ def test_array_lookups_are_the_compiled_lookups_bit_for_bit():
     x = np.concatenate([rng.uniform(-2.0, 12.0, 200), axis])  # outside the table, inside and on breakpoints
     y = np.concatenate([rng.uniform(-7.0, 7.0, 200), other, other[:3]])
     assert curve(axis, values, x).tolist() == compiled_curve(axis, values, x).tolist()
+    # One x at a time takes the scalar path; nan gives nan either way.
+    assert [float(curve(axis, values, v)) for v in x] == compiled_curve(axis, values, x).tolist()
+    assert np.isnan(curve(axis, values, np.nan)) and np.isnan(curve(axis, values, np.array([np.nan]))[0])
     assert surface(axis, other, table, x, y).tolist() == compiled_surface(axis, other, table, x, y).tolist()
