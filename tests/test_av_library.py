@@ -11,6 +11,8 @@ from hevcore.cycles import list_cycles
 WINDOW_TOLERANCE_M = 0.01
 DISTANCE_TOLERANCE = 0.03
 SMOOTHER_SHARE = 0.95
+REBUILT_EXACT_SHARE = 0.9
+"""Twins solved afresh identical to the cache, quantum for quantum, at least: the rest may differ by one quantum."""
 
 
 @pytest.fixture(scope="module")
@@ -60,6 +62,13 @@ def test_solving_the_library_afresh_reproduces_the_shipped_twins():
     shipped = read_twin_cache()
     ids = [cycle.id for cycle in list_cycles()]
     entries, _ = solve_library(ids, workers=2, progress=False)
+    exact = 0
     for entry in entries:
-        np.testing.assert_array_equal(entry.speed_quanta, shipped[entry.cycle_id].speed_quanta)
         assert entry.key == shipped[entry.cycle_id].key
+        # The solver's arithmetic differs in its last bits between processors (the cache was built on an Intel core;
+        # on an AMD EPYC 3 of 231 twins differ, 14 speeds of them by one quantum, 1 um/s), and the rounding to quanta
+        # can fall either side; any change to the model or its settings moves far more, by far more.
+        difference = np.abs(entry.speed_quanta.astype(np.int64) - shipped[entry.cycle_id].speed_quanta)
+        assert difference.max() <= 1, entry.cycle_id
+        exact += not difference.any()
+    assert exact >= REBUILT_EXACT_SHARE * len(entries)
