@@ -51,6 +51,7 @@ ECONOMIC_PARAMS = tuple(UNITS.get(field, (1.0, field))[1] for field in ECONOMIC_
 # the answer, its decision curve and its bootstrap, and each other part costs its time only when opened.
 VIEWS = {"sure": "How sure", "drivers": "Per driver", "robust": "How robust", "cost": "At what cost"}
 VIEW_KEY = "which_motor_view"
+HEADLINE_WIDTH_PX = 270  # the headline's cards: their longest label and note fit, four to a row on a wide screen
 
 
 def _shown(economics, field: str) -> float:
@@ -248,17 +249,17 @@ with layout.guarded():
     with headline:
         st.caption(f"Rule `{rule.name}`: {rule.describe()}. {answer.trips} trips of {group_title(driver).lower()}; "
                    f"probabilities from {resamples} bootstrap resamples of each driver's trips (seed {seed}).")
-        columns = st.columns(4)
-        for i, (driving, found) in enumerate(answer.drivings.items()):
+        numbers, notes = [], []
+        for driving, found in answer.drivings.items():
             saving = found.by_motor.set_index("motor_kw").loc[found.motor_kw, "mean_saving_pct"]
-            columns[i].metric(f"Motor for the {DRIVING_NAMES[driving]}", f"{found.motor_kw:g} kW",
-                              f"{100 * found.probability:.0f} % of resamples · saves {saving:.1f} %",
-                              delta_color="off", delta_arrow="off")
-            gain = found.gain_pp
-            if gain is not None:
-                columns[2 + i].metric(f"Gain 12 to 40 kW, {DRIVING_NAMES[driving]}", f"{gain.mean:.1f} points",
-                                      f"95 %: {gain.ci95_low:.1f} to {gain.ci95_high:.1f}", delta_color="off",
-                                      delta_arrow="off")
+            numbers.append((f"Motor for the {DRIVING_NAMES[driving]}", f"{found.motor_kw:g} kW", None))
+            notes.append(f"{100 * found.probability:.0f} % of resamples · saves {saving:.1f} %")
+        for driving, found in answer.drivings.items():
+            if found.gain_pp is not None:
+                numbers.append((f"Gain 12 to 40 kW, {DRIVING_NAMES[driving]}", f"{found.gain_pp.mean:.1f} points",
+                                None))
+                notes.append(f"95 %: {found.gain_pp.ci95_low:.1f} to {found.gain_pp.ci95_high:.1f}")
+        layout.metrics(numbers, notes, width_px=HEADLINE_WIDTH_PX)
         if answer.gain_difference_pp is not None:
             d = answer.gain_difference_pp
             st.caption(f"From 12 to 40 kW the human driver gains {d.mean:.1f} points more than the automated car "

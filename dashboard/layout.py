@@ -68,11 +68,15 @@ def choices_box():
     return st.container(border=True, horizontal=True, gap="medium", key="choices")
 
 
-def metrics(numbers: Sequence[tuple[str, str, str | None]]) -> None:
-    """A row of key numbers (label, value with its unit, help), wrapping on a narrow screen."""
+def metrics(numbers: Sequence[tuple[str, str, str | None]], notes: Sequence[str] | None = None,
+            width_px: int = METRIC_WIDTH_PX) -> None:
+    """A row of key numbers (label, value with its unit, help), wrapping on a narrow screen; ``notes``, if given,
+    one line under each value (Streamlit's delta, neither coloured nor with an arrow)."""
     with st.container(horizontal=True, gap="small"):
-        for label, value, help_text in numbers:
-            st.metric(label, value, help=help_text, width=METRIC_WIDTH_PX, border=True)
+        for i, (label, value, help_text) in enumerate(numbers):
+            note = notes[i] if notes is not None else None
+            st.metric(label, value, note, help=help_text, width=width_px, border=True, delta_color="off",
+                      delta_arrow="off")
 
 
 def sentence(message: str) -> str:
