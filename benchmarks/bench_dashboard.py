@@ -46,6 +46,7 @@ from urllib.parse import urlencode
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from benchmarks.machine import machine  # noqa: E402
 from dashboard.library import trip_label  # noqa: E402
 from hevcore.cycles import export_csv, get_cycle, is_urban, list_cycles  # noqa: E402
 from tests import e2e  # noqa: E402
@@ -398,7 +399,7 @@ def main(argv: list[str] | None = None) -> int:
     warm_s = warm_numba_cache()
     viewport = {"width": 1400, "height": 1000}
     timings: dict[str, list[float]] = {}
-    report: dict[str, object] = {"numba_warm_up_s": round(warm_s, 2), "repeat": args.repeat}
+    report: dict[str, object] = {"machine": machine(), "numba_warm_up_s": round(warm_s, 2), "repeat": args.repeat}
     with e2e.chromium() as browser, tempfile.TemporaryDirectory() as folder:
         returning = browser.new_context(viewport=viewport)
         if not args.controls_only:
@@ -450,6 +451,7 @@ def main(argv: list[str] | None = None) -> int:
     if args.json:
         print(json.dumps(report, indent=2))
     else:
+        print("on {cpu} ({llvm_cpu}, {cores} cores)".format(**report["machine"]))
         for name in (*TARGETS_S, *CONTEXT):
             if name not in report:
                 continue

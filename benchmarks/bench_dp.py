@@ -29,6 +29,7 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
+from benchmarks.machine import machine
 from hevcore.analysis.trip_sweep import STUDY_MOTORS_KW
 from hevcore.cycles import get_cycle
 from hevcore.dp.settings import default_settings
@@ -123,6 +124,7 @@ def _batch_seconds(speed, settings, threads: int, repeats: int) -> float:
 def run_benchmark(repeats: int = 7, with_numpy: bool = False) -> dict[str, object]:
     """Measure the reference problem; returns the JSON record of ``python -m hevcore bench``."""
     cores = sorted(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else [0]
+    host = machine()  # before the process is pinned to one core
     with tempfile.TemporaryDirectory() as empty_cache:
         compile_s = _fresh_interpreter_seconds(empty_cache)
     cached_load_s = _fresh_interpreter_seconds(None)
@@ -142,7 +144,7 @@ def run_benchmark(repeats: int = 7, with_numpy: bool = False) -> dict[str, objec
         batch_all_s = batch_one_s
     levels = set_up(speed, car, settings).tables.levels
     result: dict[str, object] = {
-        "problem": REFERENCE, "repeats": repeats, "solve_s_median": total, "tables_s": tables,
+        "problem": REFERENCE, "machine": host, "repeats": repeats, "solve_s_median": total, "tables_s": tables,
         "backward_s": backward, "forward_s": forward,
         "evals_per_s": state_control_evaluations(levels, settings.soc_points) / backward,
         "compile_s": compile_s, "cached_load_s": cached_load_s, "fuel_g": runs[0].totals.fuel_g,
@@ -171,7 +173,9 @@ def check(result: dict) -> dict[str, bool]:
 
 def describe(result: dict) -> str:
     """The record as a few lines of text."""
+    cpu = result["machine"]
     lines = [
+        f"on {cpu['cpu']} ({cpu['llvm_cpu']}, {cpu['cores']} cores)",
         (f"reference problem {REFERENCE}: solve {result['solve_s_median'] * 1e3:.1f} ms median "
          f"(tables {result['tables_s'] * 1e3:.1f}, backward {result['backward_s'] * 1e3:.1f}, "
          f"forward {result['forward_s'] * 1e3:.1f} ms), {result['evals_per_s']:.3g} state-control evaluations/s, "

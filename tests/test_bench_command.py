@@ -23,3 +23,12 @@ def test_bench_without_a_source_checkout_says_so(monkeypatch, tmp_path, capsys):
 def test_bench_refuses_no_repeats(capsys):
     assert main(["bench", "--repeats", "0"]) == 2
     assert "at least 1" in capsys.readouterr().err
+
+
+def test_benchmark_records_name_their_machine():
+    from benchmarks.machine import machine
+
+    record = machine()
+    assert isinstance(record["cpu"], str) and record["cpu"]
+    assert isinstance(record["llvm_cpu"], str) and record["llvm_cpu"] not in ("", "generic")
+    assert isinstance(record["cores"], int) and record["cores"] >= 1
