@@ -13,6 +13,7 @@ from pathlib import Path
 
 import streamlit as st
 
+from dashboard import heap
 from dashboard.layout import ICON
 from dashboard.site import PAGES
 
@@ -36,7 +37,8 @@ current = st.navigation([st.Page(p.file, title=p.title, icon=p.icon, url_path=p.
                          for i, p in enumerate(PAGES)], position="top")
 st.set_page_config(page_title=f"{current.title} · hevcore", page_icon=str(ICON), layout="wide")
 st.html(STYLE)
-try:
-    current.run()
-finally:  # also after a page's st.stop()
-    _warmup_started()
+with heap.first_run():  # what it imports and caches lasts as long as the server (dashboard.heap)
+    try:
+        current.run()
+    finally:  # also after a page's st.stop()
+        _warmup_started()

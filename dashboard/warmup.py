@@ -24,6 +24,7 @@ import time
 from dataclasses import dataclass
 from pathlib import Path
 
+from dashboard import heap
 from hevcore.cycles import get_cycle
 from hevcore.dp import solve
 from hevcore.dp.prepare import PARTS, prepare
@@ -102,8 +103,9 @@ def _warm() -> None:
         if _outcome["compiling"]:
             _compile_in_parts()
         speed = _trip()
-        for motor_kw in WARM_UP_MOTORS_KW:
-            solve(speed, configure(motor_kw))
+        with heap.long_lived():  # the loaded kernels last as long as the server
+            for motor_kw in WARM_UP_MOTORS_KW:
+                solve(speed, configure(motor_kw))
     except Exception as exc:  # noqa: BLE001 - reported to the visitor by status(), never raised in a page
         _outcome["error"] = f"{type(exc).__name__}: {exc}"
     finally:
@@ -112,12 +114,19 @@ def _warm() -> None:
 
 
 def _preload() -> None:
+    """``_preload_heap``, the long-lived heap it builds then frozen (``dashboard.heap``), and ``_solve_default_view``
+    (outside the freeze: it waits for the kernels, seconds of other sessions' runs whose garbage would stay)."""
+    with heap.long_lived():
+        _preload_heap()
+    _solve_default_view()
+
+
+def _preload_heap() -> None:
     """Import every module of the dashboard and of the study's analysis, and with them what the pages use (pandas,
     plotly, the results' readers), look for the image exporter's browser and read the shipped results (the study
     table, the sensitivity sweep paired with its base) into the pages' caches, once the server's runtime exists
     (Streamlit's caches then find it): a visitor's first page run then finds all of it done instead of doing it
-    itself, two seconds or more on the machine of benchmarks/. Then the default view's solves
-    (``_solve_default_view``)."""
+    itself, two seconds or more on the machine of benchmarks/."""
     import dashboard
     import hevcore.analysis
     from streamlit import runtime
@@ -140,7 +149,6 @@ def _preload() -> None:
             recommendation.tornado()
     except HevcoreError:
         pass  # the page that needs them says what is missing
-    _solve_default_view()
 
 
 def _solve_default_view() -> None:

@@ -42,18 +42,21 @@ def test_the_launcher_starts_the_warm_up_the_app_sees():
     assert done.stdout.strip() == "1", done.stdout + done.stderr
 
 
-def test_preload_imports_every_module_of_the_dashboard_and_the_analysis():
-    code = ("import pkgutil, sys\n"
+def test_preload_imports_every_module_of_the_dashboard_and_the_analysis_and_freezes_them():
+    code = ("import gc, pkgutil, sys\n"
             "from dashboard import warmup\n"
             "warmup.PRELOAD_WAIT_S = 0.0\n"
             "warmup._preload()\n"
             "import dashboard, hevcore.analysis\n"
             "names = [m.name for p in (dashboard, hevcore.analysis)\n"
             "         for m in pkgutil.walk_packages(p.__path__, p.__name__ + '.')]\n"
-            "print(len(names), sum(n not in sys.modules for n in names), 'pandas' in sys.modules)\n")
+            "print(len(names), sum(n not in sys.modules for n in names), 'pandas' in sys.modules,\n"
+            "      gc.isenabled(), gc.get_freeze_count())\n")
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    found, missing, pandas = done.stdout.split()
+    found, missing, pandas, collecting, frozen = done.stdout.split()
     assert int(found) > 30 and missing == "0" and pandas == "True"
+    # The modules and the results it read are out of later collections (dashboard.heap), which run again.
+    assert collecting == "True" and int(frozen) > 100_000
 
 
 def test_the_warm_up_solves_and_draws_the_trip_explorers_first_view(monkeypatch):
