@@ -14,6 +14,7 @@ from functools import lru_cache
 
 import pandas as pd
 import plotly.graph_objects as go
+import plotly.io as pio
 import streamlit as st
 
 EXPORT_WIDTH_PX = 1200
@@ -45,10 +46,13 @@ def image_bytes(fig: go.Figure, fmt: str) -> bytes:
     import kaleido
 
     printable = go.Figure(fig).update_layout(template="plotly_white")
+    opts = {"format": fmt, "width": EXPORT_WIDTH_PX, "height": fig.layout.height or pio.defaults.default_height,
+            "scale": PNG_SCALE if fmt == "png" else 1}
     with _RENDER:
         kaleido.start_sync_server(silence_warnings=True)
-        return printable.to_image(format=fmt, width=EXPORT_WIDTH_PX, height=fig.layout.height,
-                                  scale=PNG_SCALE if fmt == "png" else 1)
+        # Kaleido's own call rather than plotly's to_image, which hands the running server plotly's default request
+        # headers: the server ignores them and warns in the log at every export.
+        return kaleido.calc_fig_sync(printable.to_dict(), opts=opts)
 
 
 def chart(fig: go.Figure, name: str, data: pd.DataFrame | Callable[[], pd.DataFrame], key: str) -> None:

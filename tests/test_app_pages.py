@@ -8,6 +8,7 @@ from __future__ import annotations
 import base64
 import json
 import re
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -783,8 +784,10 @@ def test_figures_export_as_svg_and_as_png_at_twice_their_size():
 
     assert images_available()
     fig = bsfc_figure(average_bsfc(load_results()))
-    svg = image_bytes(fig, "svg").decode()
+    svg = image_bytes(fig, "svg").decode()  # which starts the renderer (its threads outside the block below)
     assert svg.startswith("<svg") and "average BSFC (g/kWh)" in svg
-    png = image_bytes(fig, "png")
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # an export writes nothing into the server's log
+        png = image_bytes(fig, "png")
     width, height = int.from_bytes(png[16:20], "big"), int.from_bytes(png[20:24], "big")
     assert png[:8] == b"\x89PNG\r\n\x1a\n" and (width, height) == (2 * EXPORT_WIDTH_PX, 2 * fig.layout.height)
