@@ -22,6 +22,7 @@ def headline() -> None:
     from dashboard import selectors
     from dashboard import study_results as study
     from dashboard.choices import Choices
+    from dashboard.site import PAGES
     from dashboard.style import DRIVING_NAMES, group_title
     from hevcore.analysis import (DEFAULT_RULE, combined_saving, recommended_motor, saving_by_motor,
                                   smoothing_saving_by_driver)
@@ -56,8 +57,10 @@ def headline() -> None:
         f"driver ({top:g} kW saves "
         f"{largest.loc['hd', 'mean']:.1f} %) and **{recommended['av']:g} kW** for the automated car "
         f"({largest.loc['av', 'mean']:.1f} %). Read from the shipped study results (`data/results/study/`); "
-        "`python -m hevcore study` recomputes them. The answer under other rules, how sure and at what cost: "
-        "the Which motor? page.")
+        "`python -m hevcore study` recomputes them.")
+    which = next(entry for entry in PAGES if entry.url_path == "Which_motor")
+    st.page_link(which.file, label=f"{which.title} The answer under other rules, how sure and at what cost",
+                 icon=which.icon, query_params={"driver": driver} if driver else None)
 
 
 with layout.guarded():

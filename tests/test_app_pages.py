@@ -144,7 +144,9 @@ def test_home_shows_schematic_findings_and_links():
     at = open_page()
     assert_clean(at)
     assert at.get("imgs") or at.get("image")
-    assert len(at.get("page_link")) == len(PAGES) - 1
+    links = at.get("page_link")
+    assert len(links) == len(PAGES)  # the headline's and one per page but this one
+    assert links[0].proto.page == "Which_motor" and not links[0].proto.query_string
     found = metrics(at)
     assert found["Motor, human driver"].endswith("kW")
     assert number(found["Fuel saved, automated hybrid"]) > number(found["Fuel saved, smoothing alone"]) > 0
@@ -158,6 +160,7 @@ def test_home_findings_follow_the_chosen_driver():
     assert_clean(at)
     assert metrics(at) != before
     assert at.query_params["driver"] == "D2"
+    assert at.get("page_link")[0].proto.query_string == "driver=D2"  # Which motor? opens on the same trips
 
 
 def test_home_unknown_link_parameters_give_a_message_then_defaults():

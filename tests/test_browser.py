@@ -281,6 +281,18 @@ def test_bad_upload_gives_a_clear_message(browser, server, tmp_path):
         page.close()
 
 
+def test_the_home_headline_links_to_which_motor_for_its_drivers(browser, server):
+    page = visit(browser, server, "home", 0, driver="D2")
+    try:
+        page.get_by_role("link", name="The answer under other rules").click()
+        page.wait_for_url("**/" + e2e.PAGE_PATHS["which_motor"] + "*")
+        e2e.wait_until_idle(page, EXPECTED_PLOTS["which_motor"])
+        assert e2e.problems(page) == [], server.log()[-3000:]
+        assert link(page)["driver"] == "D2" and selected(page, "Trips of") == "Driver 2"
+    finally:
+        page.close()
+
+
 def test_which_motor_tabs_open_their_sections_and_the_link_follows(browser, server):
     page = visit(browser, server, "which_motor", EXPECTED_PLOTS["which_motor"], driver="D1")
     views = {"Per driver": "drivers", "How robust": "robust", "At what cost": "cost"}
