@@ -230,6 +230,19 @@ def test_bad_scenarios_get_one_line_exit_2_and_nothing_written(text, message, tm
         parse_scenario(text)
 
 
+@pytest.mark.parametrize("command", ["sweep", "study"])
+def test_an_out_folder_that_cannot_be_made_is_one_line_before_any_solve(command, tmp_path, capsys):
+    path = tmp_path / "one.toml"
+    path.write_text('name = "one"\ncycles = ["cmap-4107032_1-t10"]\ndriving = ["hd"]\nmotors_kw = [0]\n')
+    (tmp_path / "a file").write_text("mine")
+    out = tmp_path / "a file" / "out"
+    first = [str(path)] if command == "sweep" else ["--cycles", "cmap-4107032_1-t10", "--motors", "5"]
+    assert main([command, *first, "--workers", "0", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert f"--out {out}: cannot make the results folder" in err and err.count("\n") == 1, err
+    assert (tmp_path / "a file").read_text() == "mine"
+
+
 def test_out_folder_with_other_files_is_refused(tmp_path, capsys):
     path = tmp_path / "one.toml"
     path.write_text('name = "one"\ncycles = ["cmap-4107032_1-t10"]\ndriving = ["hd"]\nmotors_kw = [0]\n')

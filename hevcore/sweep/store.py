@@ -15,6 +15,7 @@ skips names starting with ``_`` or ``.`` when it reads the dataset.
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 import pandas as pd
@@ -34,7 +35,8 @@ class ResultStore:
     Raises
     ------
     ScenarioError
-        If ``out`` exists, is not empty and is not a sweep's results folder (nothing is then written).
+        If ``out`` exists, is not empty and is not a sweep's results folder, or cannot be made or written to
+        (nothing is then written).
     """
 
     def __init__(self, out: str | Path) -> None:
@@ -46,6 +48,13 @@ class ResultStore:
             raise ScenarioError(f"--out {self.out} holds other files; give an empty or new folder, or a sweep's "
                                 "results folder")
         self.tasks = self.out / ".tasks"
+        # Made now, so that a folder that cannot be written is said before the first task is solved.
+        try:
+            self.tasks.mkdir(parents=True, exist_ok=True)
+        except OSError as exc:
+            raise ScenarioError(f"--out {self.out}: cannot make the results folder ({exc.strerror})") from None
+        if not os.access(self.tasks, os.W_OK):
+            raise ScenarioError(f"--out {self.out}: the results folder is not writable")
 
     def _path(self, key: str) -> Path:
         return self.tasks / f"{key}.parquet"
@@ -59,7 +68,6 @@ class ResultStore:
 
     def write(self, key: str, rows: pd.DataFrame) -> None:
         """Keep one finished task's rows (atomically; writing the same key twice leaves one copy)."""
-        self.tasks.mkdir(parents=True, exist_ok=True)
         with replacing(self._path(key)) as temporary:
             rows.to_parquet(temporary, index=False)
 
