@@ -77,7 +77,6 @@ class ResultStore:
         Files of variants no longer in the scenario are removed."""
         from hevcore.analysis.summaries import saving_by_motor, source_split
 
-        self.out.mkdir(parents=True, exist_ok=True)
         order = {cycle_id: i for i, cycle_id in enumerate(scenario.cycle_ids)}
         frames = []
         for variant in sorted(scenario.variants, key=lambda v: v.name):
