@@ -16,6 +16,7 @@ import numpy as np
 from hevcore.components.battery import Battery
 from hevcore.components.array_lookup import curve
 from hevcore.cycles.drive_cycle import STEP_S
+from hevcore.dp.kernels import LANES
 from hevcore.dp.settings import ControlSettings
 from hevcore.dp.stage_tables import StageTables
 from hevcore.units import SECONDS_PER_HOUR
@@ -126,7 +127,8 @@ class GridBattery(NamedTuple):
     segment_inverses: np.ndarray
     """float64 (S, 3): 1 / (last - first), 1 / (middle - first), 1 / (last - middle), zero where undefined."""
     ramp: np.ndarray
-    """float32 (points + 1,): 0, 1, 2, ...; grid offsets as single-precision numbers, read rather than converted."""
+    """float32 (points + LANES,): 0, 1, 2, ...; grid offsets as single-precision numbers, read rather than converted
+    (and read up to a vector block past the grid, ``hevcore.dp.kernels.LANES``)."""
     max_power_all_w: float
     """The least of ``max_power_w``: a power every grid point can deliver."""
     min_power_all_w: float
@@ -145,7 +147,7 @@ def grid_battery(battery: BatteryArrays, grid: SocGrid) -> GridBattery:
     p_min = -battery.max_charge_a * (uoc + battery.max_charge_a * r_chg)
     segments = _segments(grid, battery.soc)
     return GridBattery(uoc, r_dis, r_chg, p_max, p_min, segments, _segment_inverses(segments),
-                       np.arange(grid.points + 1, dtype=np.float32), float(p_max.min()), float(p_min.max()))
+                       np.arange(grid.points + LANES, dtype=np.float32), float(p_max.min()), float(p_min.max()))
 
 
 def _segments(grid: SocGrid, breakpoints: np.ndarray) -> np.ndarray:

@@ -10,7 +10,8 @@ cheap minimum over shifts and starts from every previous gear and engine state. 
 fast while keeping it the same problem:
 
 * Cost-to-go rows carry infeasible cells at each end, so interpolation needs no bounds tests, and the hot loops
-  index flat arrays with unsigned offsets, which Numba neither wraps nor reference-counts, so LLVM vectorises them.
+  index flat arrays with unsigned offsets, which Numba neither wraps nor reference-counts, so LLVM vectorises them;
+  the hottest, where every point of a stretch lands in one cell, is written as whole SIMD blocks by hand.
 * For one battery power the SoC displacement, in grid cells, varies slowly and smoothly across the grid. Within
   each stretch where the battery tables are linear it is the quadratic through its exact values at the stretch's
   ends and middle (error below 1e-3 cell), so neighbouring points land in neighbouring cells and the inner loop
@@ -83,6 +84,92 @@ def _least(typingctx, a, b):
         return builder.call(cgutils.get_or_insert_function(builder.module, ir.FunctionType(kind, [kind, kind]),
                                                            name), args)
     return a(a, b), codegen
+
+
+LANES = 16
+"""SoC points of one hand-written vector block of the one-cell relaxation (``_block``): one AVX-512 register of
+single-precision values, two AVX2 registers."""
+
+
+def _splat(builder, x, vector):
+    """A vector of type ``vector`` with x in every lane."""
+    undefined = ir.Constant(vector, ir.Undefined)
+    first = builder.insert_element(undefined, x, ir.Constant(ir.IntType(32), 0))
+    return builder.shuffle_vector(first, undefined, ir.Constant(ir.VectorType(ir.IntType(32), vector.count),
+                                                                 [0] * vector.count))
+
+
+def _vector_at(context, builder, arraytype, array, offset, vector):
+    """A pointer to the vector of type ``vector`` at element ``offset`` of a contiguous array."""
+    data = context.make_array(arraytype)(context, builder, array).data
+    return builder.bitcast(builder.gep(data, [offset]), vector.as_pointer())
+
+
+def _vector_least(builder, a, b):
+    """``_least`` lane by lane. Numba's fast-math flags reach scalar calls only, and without them ``minnum`` is
+    not one ``vminps``."""
+    least = cgutils.get_or_insert_function(builder.module, ir.FunctionType(a.type, [a.type, a.type]),
+                                           f"llvm.minnum.v{a.type.count}f32")
+    return builder.call(least, [a, b], fastmath=("fast",))
+
+
+def _vector_multiply_add(builder, a, b, c):
+    """a b + c lane by lane, rounded once where the processor has fused multiply-adds (LLVM's ``fmuladd``), as
+    fast math contracts a * b + c in compiled Python."""
+    multiply_add = cgutils.get_or_insert_function(builder.module, ir.FunctionType(a.type, [a.type] * 3),
+                                                  f"llvm.fmuladd.v{a.type.count}f32")
+    return builder.call(multiply_add, [a, b, c])
+
+
+_EXACT = ("nnan", "ninf")
+"""Flags for the block's additions: any flag keeps Numba from adding its fast-math ones, with which LLVM may
+reassociate f + v + frac dv, and does so differently in different callers (found: a paired and a single
+relaxation of the same level one unit in the last place apart at one point in 450)."""
+
+
+@intrinsic
+def _block(typingctx, w, v, dv, ramp, start, where, terms, kept):
+    """The one-cell relaxation of n levels at ``LANES`` points, i in [start, start + LANES):
+    w[out + i] = min(w[out + i], min over levels l of f_l + v[src_l + i] + frac_l dv[dif_l + i]), with
+    frac_l = frac0_l - u (b1_l + u b2_l) and u = ramp[r + i]; only at the first ``kept`` of them unless ``kept``
+    is None (the others are read, so every array needs ``LANES`` readable elements past the last point used).
+
+    ``where`` is (out, r, src_1, dif_1, ..., src_n, dif_n), uintp, and ``terms`` (frac0_1, b1_1, b2_1, f_1, ...),
+    float32. The arithmetic is spelled out (``fmuladd``, additions without fast-math flags): with them LLVM would be
+    free to reassociate, which it does differently in different callers, so that one relaxation could differ from
+    another in the last bit. Written by hand, too, because LLVM's vectoriser leaves the last points of every pass
+    to a scalar loop and tests at run time that W overlaps none of the arrays read (it never does).
+    """
+    n = len(terms) // 4
+    if n == 0 or len(terms) != 4 * n or len(where) != 2 + 2 * n:
+        return None
+
+    def codegen(context, builder, signature, args):
+        w_type, v_type, dv_type, ramp_type = signature.args[:4]
+        w_, v_, dv_, ramp_, first, offsets, coefficients, kept_ = args
+        lanes = ir.VectorType(ir.FloatType(), LANES)
+        at = [builder.add(builder.extract_value(offsets, x), first) for x in range(2 + 2 * n)]
+        term = [_splat(builder, builder.extract_value(coefficients, x), lanes) for x in range(4 * n)]
+        u = builder.load(_vector_at(context, builder, ramp_type, ramp_, at[1], lanes), align=4)
+        best = None
+        minus_u = builder.fneg(u)
+        for level in range(n):
+            frac0, b1, b2, f = term[4 * level:4 * level + 4]
+            frac = _vector_multiply_add(builder, minus_u, _vector_multiply_add(builder, u, b2, b1), frac0)
+            here = builder.load(_vector_at(context, builder, v_type, v_, at[2 + 2 * level], lanes), align=4)
+            rise = builder.load(_vector_at(context, builder, dv_type, dv_, at[3 + 2 * level], lanes), align=4)
+            candidate = _vector_multiply_add(builder, frac, rise, builder.fadd(f, here, flags=_EXACT))
+            best = candidate if best is None else _vector_least(builder, best, candidate)
+        out = _vector_at(context, builder, w_type, w_, at[0], lanes)
+        old = builder.load(out, align=4)
+        new = _vector_least(builder, old, best)
+        if not isinstance(signature.args[7], types.NoneType):
+            index = ir.VectorType(ir.IntType(64), LANES)
+            keep = builder.icmp_unsigned("<", ir.Constant(index, list(range(LANES))), _splat(builder, kept_, index))
+            new = builder.select(keep, new, old)
+        builder.store(new, out, align=4)
+        return context.get_dummy_value()
+    return types.void(w, v, dv, ramp, start, where, terms, kept), codegen
 
 
 @contextmanager
@@ -161,16 +248,26 @@ def backward_work(inputs, cells) -> BackwardWork:
     n_soc, n_seg = grid.points, cells.segments.shape[0]
     width = n_soc + 2 * PAD
     layer = n_gears * n_modes * width
-    value = np.empty((n_steps + 1) * layer, np.float32)
+    value = _readable_past_end((n_steps + 1) * layer, None)
     terminal = value[n_steps * layer:].reshape(n_gears * n_modes, width)
     terminal[:] = INFEASIBLE
     terminal[:, PAD + grid.target_index:PAD + n_soc] = 0.0
     scratch = _Scratch(np.empty(n_levels), np.empty((3 * n_seg, n_levels)), np.empty((n_seg, 6, n_levels)),
                        np.empty(n_levels, np.int64), np.empty(n_levels, np.int64), np.empty((n_soc, 2), np.int64),
                        np.empty(n_soc, np.uint8))
-    return BackwardWork(value, np.full(layer, INFEASIBLE, np.float32), np.full(layer, INFEASIBLE, np.float32),
-                        np.zeros(layer, np.float32), np.full(width, INFEASIBLE, np.float32),
+    return BackwardWork(value, _readable_past_end(layer, INFEASIBLE), _readable_past_end(layer, INFEASIBLE),
+                        _readable_past_end(layer, 0.0), np.full(width, INFEASIBLE, np.float32),
                         np.zeros((n_gears, n_modes), np.bool_), np.empty((n_gears, n_soc), np.float32), scratch)
+
+
+def _readable_past_end(size: int, fill: float | None) -> np.ndarray:
+    """A float32 array of ``size`` elements, ``fill`` in each (left unset if None), that ``LANES`` zeros follow in
+    memory: the last block of a short relaxation reads them, and keeps none of what it computes from them."""
+    memory = np.empty(size + LANES, np.float32)
+    if fill is not None:
+        memory[:size] = fill
+    memory[size:] = 0.0
+    return memory[:size]
 
 
 class ForwardWork(NamedTuple):
@@ -193,49 +290,49 @@ def forward_work(inputs) -> ForwardWork:
                        np.zeros(n_steps + 1), *(np.empty((3, n_modes, n_levels)) for _ in range(3)))
 
 
-@njit(**_FAST)
+@njit(inline="always", **_FAST)
+def _terms(future, level, t0):
+    """Level (f, s, c0, c1, c2) over the points from t0 on, as ``_block`` takes it: where it reads V and its
+    differences, and its terms (frac0, b1, b2, f) in single precision, which doubles the SIMD width (cell fractions
+    keep about 1e-6 of a cell)."""
+    f, s, c0, c1, c2 = level
+    return ((uintp(future.base + PAD + t0 - s), uintp(future.diff_base + PAD + t0 - s)),
+            (float32(s - c0), float32(c1), float32(c2), float32(f)))
+
+
+@njit(inline="always", **_FAST)
+def _blocks(w, v, dv, ramp, where, terms, count):
+    """``_block`` over ``count`` points: fewer than ``LANES`` as part of one block; else in whole blocks, the
+    last first and overlapping the one before it (the minimum is idempotent, so the points of both are relaxed
+    exactly), so that no block reads W that the block just before it is still storing (a load that overlaps a
+    pending store only in part waits for it)."""
+    if count < LANES:
+        _block(w, v, dv, ramp, uintp(0), where, terms, uintp(count))
+        return
+    _block(w, v, dv, ramp, uintp(count - LANES), where, terms, None)
+    for n in range(0, count - LANES, LANES):
+        _block(w, v, dv, ramp, uintp(n), where, terms, None)
+
+
+@njit(inline="always", **_FAST)
 def _one_cell(w, w0, future, ramp, level, a, t0, t1):
     """For grid points t in [t0, t1) landing in cell t - s: w[w0 + t] = min(w[w0 + t], f + V interpolated).
 
     ``w0`` is the position of grid point 0 in the flat array ``w``; ``level`` is (f, s, c0, c1, c2): the
     displacement at t is c0 + u (c1 + u c2) cells with u = t - a.
     """
-    f, s, c0, c1, c2 = level
-    out = uintp(w0 + t0)
-    src = uintp(future.base + PAD + t0 - s)
-    dif = uintp(future.diff_base + PAD + t0 - s)
-    r0 = uintp(t0 - a)
-    v, dv = future.value, future.diff
-    # Single precision throughout doubles the SIMD width; cell fractions keep about 1e-6 of a cell.
-    frac0, b1, b2, f32 = float32(s - c0), float32(c1), float32(c2), float32(f)
-    for n in range(t1 - t0):
-        i = uintp(n)
-        u = ramp[r0 + i]
-        frac = frac0 - u * (b1 + u * b2)
-        w[out + i] = _least(w[out + i], f32 + v[src + i] + frac * dv[dif + i])
+    (src, dif), terms = _terms(future, level, t0)
+    _blocks(w, future.value, future.diff, ramp, (uintp(w0 + t0), uintp(t0 - a), src, dif), terms, t1 - t0)
 
 
-@njit(**_FAST)
+@njit(inline="always", **_FAST)
 def _one_cell_pair(w, w0, future, ramp, level, other, a, t0, t1):
     """``_one_cell`` for two levels over the same points: W is read and written once for both (the arithmetic of
     each level is the same, and the minimum is exact, so the result is too)."""
-    f, s, c0, c1, c2 = level
-    g, z, e0, e1, e2 = other
-    out = uintp(w0 + t0)
-    src, dif = uintp(future.base + PAD + t0 - s), uintp(future.diff_base + PAD + t0 - s)
-    src2, dif2 = uintp(future.base + PAD + t0 - z), uintp(future.diff_base + PAD + t0 - z)
-    r0 = uintp(t0 - a)
-    v, dv = future.value, future.diff
-    frac0, b1, b2, f32 = float32(s - c0), float32(c1), float32(c2), float32(f)
-    frac1, d1, d2, g32 = float32(z - e0), float32(e1), float32(e2), float32(g)
-    for n in range(t1 - t0):
-        i = uintp(n)
-        u = ramp[r0 + i]
-        frac = frac0 - u * (b1 + u * b2)
-        fr = frac1 - u * (d1 + u * d2)
-        x = f32 + v[src + i] + frac * dv[dif + i]
-        y = g32 + v[src2 + i] + fr * dv[dif2 + i]
-        w[out + i] = _least(w[out + i], _least(x, y))
+    (src, dif), terms = _terms(future, level, t0)
+    (src2, dif2), terms2 = _terms(future, other, t0)
+    _blocks(w, future.value, future.diff, ramp, (uintp(w0 + t0), uintp(t0 - a), src, dif, src2, dif2),
+            terms + terms2, t1 - t0)
 
 
 @njit(**_FAST)
@@ -422,26 +519,33 @@ def _dominators(dominator, fuel, power, n_lev, power_limits, v_falls):
     every SoC may dominate, and nothing is dominated unless the cost-to-go row never rises (``v_falls``).
     """
     p_max_all, p_min_all = power_limits
-    for j in range(n_lev):
-        dominator[j] = -1
     if not v_falls or n_lev < 2:
+        for j in range(n_lev):
+            dominator[j] = -1
         return
     # The power of the best level so far, above any while there is none: no comparison needs to test for it (and a
-    # level of equal power would only be given the dominator -1 it has).
-    best, best_p = -1, _NO_POWER_W
+    # level of equal power would only be given the dominator -1 it has). Every choice is a select between values
+    # in registers: a branch on the powers is mispredicted often.
+    none = np.int64(-1)
+    best, best_p = none, _NO_POWER_W
     for j in range(n_lev - 1, -1, -1):
         p = power[j]
-        dominator[j] = best if best_p <= p else dominator[j]
-        take = (p <= p_max_all) & (p >= p_min_all) & (p < best_p)
-        best, best_p = (j, p) if take else (best, best_p)
-    run_fuel, run_best, run_p = fuel[0], -1, _NO_POWER_W
+        # Powers that may not dominate count as none at all; the least so far is then a plain minimum.
+        q = p if (p <= p_max_all) & (p >= p_min_all) else _NO_POWER_W
+        dominator[j] = best if best_p <= p else none
+        best = j if q < best_p else best
+        best_p = _least(best_p, q)
+    run_fuel, run_best, run_p = fuel[0], none, _NO_POWER_W
     for j in range(n_lev):
-        if fuel[j] != run_fuel:
-            run_fuel, run_best, run_p = fuel[j], -1, _NO_POWER_W
-        p = power[j]
-        dominator[j] = run_best if (dominator[j] < 0) & (run_p < p) else dominator[j]
-        take = (p <= p_max_all) & (p >= p_min_all) & (p < run_p)
-        run_best, run_p = (j, p) if take else (run_best, run_p)
+        f, p, d = fuel[j], power[j], dominator[j]
+        q = p if (p <= p_max_all) & (p >= p_min_all) else _NO_POWER_W
+        fresh = f != run_fuel
+        run_fuel = f
+        run_best = none if fresh else run_best
+        run_p = _NO_POWER_W if fresh else run_p
+        dominator[j] = run_best if (d < 0) & (run_p < p) else d
+        run_best = j if q < run_p else run_best
+        run_p = _least(run_p, q)
 
 
 @njit(**_FAST)
@@ -638,8 +742,9 @@ def _winning_runs(runs, w_run, base, best_off, g, n_gears, n_soc, alpha, beta, w
     for first in range(0, n_soc, RUN_BLOCK):
         stop = min(first + RUN_BLOCK, n_soc)
         hit = 0
-        for i in range(first, stop):
-            hit |= wins[i]
+        at = uintp(first)
+        for n in range(stop - first):
+            hit |= wins[at + uintp(n)]
         if hit:
             if n_runs > 0 and runs[n_runs - 1, 1] == first:
                 runs[n_runs - 1, 1] = stop
