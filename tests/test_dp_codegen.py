@@ -1,4 +1,5 @@
-"""The relaxation loops compile to plain vector code: whole stores and contiguous loads.
+"""The hot loops compile to plain vector code: the relaxation's whole stores and contiguous loads, the forward
+pass's square roots many levels at once.
 
 Both properties were found by profiling the backward pass on an AMD EPYC (Zen 3), where masked stores are
 microcoded: ``W = min(W, candidate)`` compiled to a store only where the candidate is smaller (a masked store),
@@ -64,3 +65,21 @@ def test_least_is_the_exact_minimum_of_one_float_type():
         assert least(np.float32(a), np.float32(b)) == np.float32(min(a, b))
     with pytest.raises(Exception, match="_least"):
         least(np.float32(1.0), 2.0)
+
+
+def test_the_forward_pass_takes_the_square_roots_of_many_levels_at_once():
+    from hevcore.cycles import get_cycle
+    from hevcore.dp.settings import default_settings
+    from hevcore.dp.solver import cost_to_go, set_up
+    from hevcore.powertrain import hybrid
+
+    problem = set_up(get_cycle("udds").speed_mps[:80], hybrid(12), default_settings())
+    inputs = problem.inputs
+    value = cost_to_go(inputs).reshape(-1)
+    n_levels = inputs.stages.fuel_g.shape[3]
+    cost, future, landing = (np.empty((3, 2, n_levels)) for _ in range(3))
+    pack = (340.0, 0.1, 0.1, 1.0 / inputs.battery.capacity_as)
+    asm = _machine_code(kernels._level_candidates, value, inputs, 40, 2, 1, 1, 0.6, 0.0, 0.0, pack, cost, future,
+                        landing)
+    assert re.search(r"vsqrtpd\s+%[yz]mm", asm), "the square roots are taken one level at a time"
+    assert np.isfinite(landing[1, 1, :inputs.stages.levels[40, 2, 1]]).all()

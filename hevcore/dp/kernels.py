@@ -819,8 +819,7 @@ def step_candidates(value, inputs, k, soc, g_prev, m_prev, cost, future, landing
 def _level_candidates(value, inputs, k, g, m, a, soc, pen, extra, pack, cost, future, landing):
     """The levels of next gear g and engine state m into row (a, m) of ``cost``, ``future`` and ``landing``; ``pen``
     and ``extra`` are the transition's penalties (g) and start power (W), ``pack`` the open-circuit voltage and
-    resistances at ``soc`` and the SoC change per ampere over the step. One loop without branches, which
-    vectorises."""
+    resistances at ``soc`` and the SoC change per ampere over the step."""
     stages, battery, grid, _ = inputs
     fuel, power, levels = stages.fuel_g, stages.battery_power_w, stages.levels
     n_gears, n_modes = levels.shape[1], levels.shape[2]
@@ -828,27 +827,35 @@ def _level_candidates(value, inputs, k, g, m, a, soc, pen, extra, pack, cost, fu
     u, rd, rc, soc_per_amp = pack
     flat = value
     base = uintp(((k + 1) * n_gears + g) * n_modes + m) * uintp(n_soc + 2 * PAD)
-    for j in range(levels[k, g, m]):
-        new_soc = soc
-        ok = True
-        if n_soc > 1:
-            p = power[k, g, m, j] + extra
-            r = rd if p >= 0.0 else rc
-            disc = u * u - 4.0 * p * r
-            current = 2.0 * p / (u + np.sqrt(max(disc, 0.0)))
-            new_soc = soc - current * soc_per_amp
-            x = (new_soc - grid.lowest) / grid.step
-            ok = ((disc >= 0.0) & (current <= battery.max_discharge_a) & (current >= -battery.max_charge_a)
-                  & (x >= -1.0) & (x < n_soc))
-            x = x if ok else 0.0
-            lo = int(np.floor(x))
-            i = base + uintp(lo + PAD)
-            ahead = flat[i] + (x - lo) * (flat[i + uintp(1)] - flat[i])
-        else:
+    n_lev = levels[k, g, m]
+    if n_soc == 1:
+        for j in range(n_lev):
             ahead = flat[base + uintp(PAD)]
+            cost[a, m, j], future[a, m, j], landing[a, m, j] = fuel[k, g, m, j] + pen + ahead, ahead, soc
+        return
+    # First the landing SoC of every level, in grid cells (in ``future``), and whether it is feasible (``cost``
+    # zero): a loop without loads from the cost-to-go, so its square roots and divisions vectorise (the forward pass
+    # 2.0 -> 1.3 ms on the reference problem). Then the cost-to-go there, read cell by cell.
+    for j in range(n_lev):
+        p = power[k, g, m, j] + extra
+        r = rd if p >= 0.0 else rc
+        disc = u * u - 4.0 * p * r
+        current = 2.0 * p / (u + np.sqrt(max(disc, 0.0)))
+        new_soc = soc - current * soc_per_amp
+        x = (new_soc - grid.lowest) / grid.step
+        ok = ((disc >= 0.0) & (current <= battery.max_discharge_a) & (current >= -battery.max_charge_a)
+              & (x >= -1.0) & (x < n_soc))
+        landing[a, m, j] = new_soc
+        future[a, m, j] = x if ok else 0.0
+        cost[a, m, j] = 0.0 if ok else INFEASIBLE
+    for j in range(n_lev):
+        ok = cost[a, m, j] == 0.0
+        x = future[a, m, j]
+        lo = int(np.floor(x))
+        i = base + uintp(lo + PAD)
+        ahead = flat[i] + (x - lo) * (flat[i + uintp(1)] - flat[i])
         cost[a, m, j] = fuel[k, g, m, j] + pen + ahead if ok else INFEASIBLE
         future[a, m, j] = ahead if ok else INFEASIBLE
-        landing[a, m, j] = new_soc
 
 
 @njit(cache=True, nogil=True, boundscheck=False, _nrt=False)
