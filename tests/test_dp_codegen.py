@@ -1,7 +1,7 @@
 """The hot loops compile to plain vector code: the relaxation's whole stores and contiguous loads, the forward
 pass's square roots many levels at once.
 
-Both properties were found by profiling the backward pass on an AMD EPYC (Zen 3), where masked stores are
+The first two were found by profiling the backward pass on an AMD EPYC (Zen 3), where masked stores are
 microcoded: ``W = min(W, candidate)`` compiled to a store only where the candidate is smaller (a masked store),
 and the three-cell loop's loads under conditions to per-lane gathers (the backward pass 99 ms, then 62 and 54 ms
 with each mended, the same cost-to-go bit for bit). The kernels are compiled afresh here, uncached, so that their
