@@ -37,9 +37,11 @@ def interp1(axis: np.ndarray, values: np.ndarray, x: float) -> float:
     return (1.0 - w) * values[i] + w * values[i + 1]
 
 
-interp1_once = njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True)(interp1.py_func)
+interp1_once = njit(cache=True, nogil=True, no_cpython_wrapper=True, no_cfunc_wrapper=True, _nrt=False)(
+    interp1.py_func)
 """``interp1`` compiled once as a function of its own, for compiled code that calls it from several places: called
-rather than inlined at each (a shorter compile), the same arithmetic."""
+rather than inlined at each (a shorter compile), the same arithmetic; without reference counting, which would
+make every call update the arrays' counts atomically (it allocates nothing)."""
 
 
 @njit(cache=True, nogil=True, inline="always")

@@ -157,7 +157,7 @@ def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_l
                        accessory_torque_nm=accessory)
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _fill_controls(fuel, power, lo, span, zero_level, levels, mode_on, e_min, required, speed, fraction, hybrid,
                    copper, speed_loss, accessory_w, fuel_speed, fuel_torque, fuel_table, fuel_floor, cutoff_speed, dt):
     """Fuel over the step (eq. 10, 12) and battery power (eq. 13, 17a) of every distinct level into ``fuel`` and

@@ -133,8 +133,9 @@ def backward_simulate_steps(v_mean: np.ndarray, accel: np.ndarray, powertrain: P
     )
 
 
-_ONCE = {"cache": True, "nogil": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
-"""Helpers called only from compiled code: no Python entry point to compile."""
+_ONCE = {"cache": True, "nogil": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "_nrt": False}
+"""Helpers called only from compiled code: no Python entry point to compile, and no reference counting (they
+allocate nothing; counting made every call from the bisections update the arrays' counts atomically)."""
 
 
 @njit(cache=True, nogil=True, inline="always")
@@ -165,7 +166,7 @@ def _balance_speed(start, top, w_g, t_g, sr_axis, tr, k, iterations):
     return hi
 
 
-@njit(cache=True, nogil=True)
+@njit(cache=True, nogil=True, _nrt=False)
 def _engine_on(speed, crank, turbine, gearbox_speed, gearbox_torque, idle, top, accessory_w, sr_axis, tr, k, fl_speed,
                fl_torque, lock_gear, lock_speed, iterations=12):
     """Engine speed, shaft torque tau_cp and turbine torque with the engine on, for every step and gear, into
