@@ -79,11 +79,20 @@ def _least(typingctx, a, b):
         return None
 
     def codegen(context, builder, signature, args):
-        kind = args[0].type
-        name = "llvm.minnum.f32" if kind == ir.FloatType() else "llvm.minnum.f64"
-        return builder.call(cgutils.get_or_insert_function(builder.module, ir.FunctionType(kind, [kind, kind]),
-                                                           name), args)
+        return _float_intrinsic(builder, "minnum", args)
     return a(a, b), codegen
+
+
+def _float_intrinsic(builder, name, args, fastmath=()):
+    """A call of LLVM's intrinsic ``llvm.<name>`` for the arguments' type (float, double or a vector of floats),
+    which is also the result's."""
+    kind = args[0].type
+    lanes = f"v{kind.count}" if isinstance(kind, ir.VectorType) else ""
+    element = kind.element if isinstance(kind, ir.VectorType) else kind
+    suffix = lanes + ("f32" if element == ir.FloatType() else "f64")
+    function = cgutils.get_or_insert_function(builder.module, ir.FunctionType(kind, [kind] * len(args)),
+                                              f"llvm.{name}.{suffix}")
+    return builder.call(function, list(args), fastmath=fastmath)
 
 
 LANES = 16
@@ -108,17 +117,13 @@ def _vector_at(context, builder, arraytype, array, offset, vector):
 def _vector_least(builder, a, b):
     """``_least`` lane by lane. Numba's fast-math flags reach scalar calls only, and without them ``minnum`` is
     not one ``vminps``."""
-    least = cgutils.get_or_insert_function(builder.module, ir.FunctionType(a.type, [a.type, a.type]),
-                                           f"llvm.minnum.v{a.type.count}f32")
-    return builder.call(least, [a, b], fastmath=("fast",))
+    return _float_intrinsic(builder, "minnum", [a, b], fastmath=("fast",))
 
 
 def _vector_multiply_add(builder, a, b, c):
     """a b + c lane by lane, rounded once where the processor has fused multiply-adds (LLVM's ``fmuladd``), as
     fast math contracts a * b + c in compiled Python."""
-    multiply_add = cgutils.get_or_insert_function(builder.module, ir.FunctionType(a.type, [a.type] * 3),
-                                                  f"llvm.fmuladd.v{a.type.count}f32")
-    return builder.call(multiply_add, [a, b, c])
+    return _float_intrinsic(builder, "fmuladd", [a, b, c])
 
 
 _EXACT = ("nnan", "ninf")
@@ -829,8 +834,8 @@ def _level_candidates(value, inputs, k, g, m, a, soc, pen, extra, pack, cost, fu
     base = uintp(((k + 1) * n_gears + g) * n_modes + m) * uintp(n_soc + 2 * PAD)
     n_lev = levels[k, g, m]
     if n_soc == 1:
+        ahead = flat[base + uintp(PAD)]
         for j in range(n_lev):
-            ahead = flat[base + uintp(PAD)]
             cost[a, m, j], future[a, m, j], landing[a, m, j] = fuel[k, g, m, j] + pen + ahead, ahead, soc
         return
     # First the landing SoC of every level, in grid cells (in ``future``), and whether it is feasible (``cost``
