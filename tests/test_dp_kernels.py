@@ -1,7 +1,7 @@
 """The backward pass's helpers against their definitions, on random inputs: the hand-written vector blocks of the
 one-cell relaxation round exactly where their definition rounds, to the bit, in whole and in short passes, two
-levels at once as one at a time; the dominators and the runs where a start can win are those the docstrings
-define.
+levels at once, and two or four that land in the same cells, as one at a time; the dominators and the runs where a
+start can win are those the docstrings define.
 """
 
 from __future__ import annotations
@@ -26,6 +26,19 @@ def _pair(w, future, ramp, level, other, a, t0, t1):
 @njit
 def _single(w, future, ramp, level, a, t0, t1):
     kernels._one_cell(w, PAD, future, ramp, level, a, t0, t1)
+
+
+@njit
+def _shared_two(w, future, ramp, levels, a, t0, t1):
+    terms = kernels._terms(future, levels[0], t0)[1] + kernels._terms(future, levels[1], t0)[1]
+    kernels._one_cell_shared(w, PAD, future, ramp, levels[0], terms, a, t0, t1)
+
+
+@njit
+def _shared_four(w, future, ramp, levels, a, t0, t1):
+    terms = (kernels._terms(future, levels[0], t0)[1] + kernels._terms(future, levels[1], t0)[1]
+             + kernels._terms(future, levels[2], t0)[1] + kernels._terms(future, levels[3], t0)[1])
+    kernels._one_cell_shared(w, PAD, future, ramp, levels[0], terms, a, t0, t1)
 
 
 def _readable(values):
@@ -102,6 +115,39 @@ def test_the_blocks_relax_by_their_definition_to_the_bit_and_pairs_as_two_single
         lowered = np.flatnonzero(w_pair[PAD:PAD + n] != start)
         assert lowered.size == 0 or (lowered.min() >= t0 and lowered.max() < t0 + count)
         lowered_points += lowered.size
+    assert lowered_points > 0
+
+
+@pytest.mark.parametrize("count", [1, 15, 16, 17, 33, 200])
+def test_levels_landing_in_the_same_cells_relax_together_as_one_at_a_time(count):
+    """Two and four levels of one landing offset, the cost-to-go row read once for all, change W exactly as each
+    level on its own does, and as the definition does."""
+    rng = np.random.default_rng(100 + count)
+    n = 260
+    value, diff = _row(rng, n)
+    future = kernels._Future(value, 0, diff, 0)
+    ramp = _readable(np.arange(n))
+    lowered_points = 0
+    for _ in range(10):
+        t0 = int(rng.integers(0, n - count + 1))
+        a = int(rng.integers(0, t0 + 1))
+        s = int(rng.integers(-3, 4))
+        levels = tuple((float(rng.uniform(0, 2)), s, float(rng.uniform(0.2, 0.8)), float(rng.uniform(-1e-4, 1e-4)),
+                        float(rng.uniform(-1e-7, 1e-7))) for _ in range(4))
+        start = (value[PAD:PAD + n] + rng.uniform(-5.0, 5.0, n)).astype(np.float32)
+        initial = np.concatenate([np.full(PAD, kernels.INFEASIBLE), start, np.full(PAD, kernels.INFEASIBLE)])
+        w_two, w_four, w_each = _readable(initial), _readable(initial), _readable(initial)
+        _shared_two(w_two, future, ramp, levels[:2], a, t0, t0 + count)
+        _shared_four(w_four, future, ramp, levels, a, t0, t0 + count)
+        by_definition = initial.astype(np.float32)
+        for x, level in enumerate(levels):
+            _single(w_each, future, ramp, level, a, t0, t0 + count)
+            by_definition = _relaxed_by_definition(by_definition, value, diff, ramp, level, a, t0, t0 + count)
+            if x == 1:
+                np.testing.assert_array_equal(w_two, w_each)
+        np.testing.assert_array_equal(w_four, w_each)
+        np.testing.assert_array_equal(w_four, by_definition)
+        lowered_points += np.count_nonzero(w_four[PAD:PAD + n] != start)
     assert lowered_points > 0
 
 

@@ -19,7 +19,8 @@ fast while keeping it the same problem:
 * Each cost-to-go row's differences between neighbouring cells are taken once per step and shared by every level
   and both landings (with and without a start), and grid offsets are read from a table rather than converted: the
   inner loop is then five floating-point operations per point. Levels relaxed over the same points go in pairs,
-  which reads and writes W once for two.
+  which reads and writes W once for two, and levels that also land in the same cells in fours, which read the
+  cost-to-go row once for four.
 * Where a cost-to-go row never rises with SoC, a torque level that another level dominates (no more fuel, no
   more battery power) is relaxed only near the top of the window, where its dominator would overshoot it.
 * There too, W with a start is at least W without one, so it is computed only at the SoC points where starting
@@ -139,30 +140,34 @@ def _block(typingctx, w, v, dv, ramp, start, where, terms, kept):
     frac_l = frac0_l - u (b1_l + u b2_l) and u = ramp[r + i]; only at the first ``kept`` of them unless ``kept``
     is None (the others are read, so every array needs ``LANES`` readable elements past the last point used).
 
-    ``where`` is (out, r, src_1, dif_1, ..., src_n, dif_n), uintp, and ``terms`` (frac0_1, b1_1, b2_1, f_1, ...),
-    float32. The arithmetic is spelled out (``fmuladd``, additions without fast-math flags): with them LLVM would be
-    free to reassociate, which it does differently in different callers, so that one relaxation could differ from
-    another in the last bit. Written by hand, too, because LLVM's vectoriser leaves the last points of every pass
+    ``where`` is (out, r, src_1, dif_1, ..., src_n, dif_n), uintp, or (out, r, src, dif) for levels that all land
+    in the same cells, whose row is then loaded once for all; ``terms`` is (frac0_1, b1_1, b2_1, f_1, ...),
+    float32. The arithmetic is spelled out (``fmuladd``, additions without fast-math flags): with them LLVM would
+    be free to reassociate, which it does differently in different callers, so that one relaxation could differ
+    from another in the last bit. Written by hand, too, because LLVM's vectoriser leaves the last points of every pass
     to a scalar loop and tests at run time that W overlaps none of the arrays read (it never does).
     """
     n = len(terms) // 4
-    if n == 0 or len(terms) != 4 * n or len(where) != 2 + 2 * n:
+    if n == 0 or len(terms) != 4 * n or len(where) not in (4, 2 + 2 * n):
         return None
+    shared = len(where) == 4
 
     def codegen(context, builder, signature, args):
         w_type, v_type, dv_type, ramp_type = signature.args[:4]
         w_, v_, dv_, ramp_, first, offsets, coefficients, kept_ = args
         lanes = ir.VectorType(ir.FloatType(), LANES)
-        at = [builder.add(builder.extract_value(offsets, x), first) for x in range(2 + 2 * n)]
+        at = [builder.add(builder.extract_value(offsets, x), first) for x in range(len(where))]
         term = [_splat(builder, builder.extract_value(coefficients, x), lanes) for x in range(4 * n)]
         u = builder.load(_vector_at(context, builder, ramp_type, ramp_, at[1], lanes), align=4)
         best = None
         minus_u = builder.fneg(u)
+        rows = [(builder.load(_vector_at(context, builder, v_type, v_, at[2 + 2 * row], lanes), align=4),
+                 builder.load(_vector_at(context, builder, dv_type, dv_, at[3 + 2 * row], lanes), align=4))
+                for row in range(1 if shared else n)]
         for level in range(n):
             frac0, b1, b2, f = term[4 * level:4 * level + 4]
             frac = _vector_multiply_add(builder, minus_u, _vector_multiply_add(builder, u, b2, b1), frac0)
-            here = builder.load(_vector_at(context, builder, v_type, v_, at[2 + 2 * level], lanes), align=4)
-            rise = builder.load(_vector_at(context, builder, dv_type, dv_, at[3 + 2 * level], lanes), align=4)
+            here, rise = rows[0 if shared else level]
             candidate = _vector_multiply_add(builder, frac, rise, builder.fadd(f, here, flags=_EXACT))
             best = candidate if best is None else _vector_least(builder, best, candidate)
         out = _vector_at(context, builder, w_type, w_, at[0], lanes)
@@ -175,6 +180,25 @@ def _block(typingctx, w, v, dv, ramp, start, where, terms, kept):
         builder.store(new, out, align=4)
         return context.get_dummy_value()
     return types.void(w, v, dv, ramp, start, where, terms, kept), codegen
+
+
+@intrinsic
+def _prefetch(typingctx, array, offset):
+    """Ask the processor for the cache line of element ``offset`` of a contiguous array, to be read soon (LLVM's
+    ``prefetch`` into every cache level): it cannot guess the backward pass's steps through the stage tables, which
+    descend a page at a time."""
+    if not isinstance(array, types.Array) or not isinstance(offset, types.Integer):
+        return None
+
+    def codegen(context, builder, signature, args):
+        data = context.make_array(signature.args[0])(context, builder, args[0]).data
+        address = builder.bitcast(builder.gep(data, [args[1]]), ir.IntType(8).as_pointer())
+        flag = ir.IntType(32)
+        prefetch = cgutils.get_or_insert_function(
+            builder.module, ir.FunctionType(ir.VoidType(), [address.type, flag, flag, flag]), "llvm.prefetch.p0i8")
+        builder.call(prefetch, [address, ir.Constant(flag, 0), ir.Constant(flag, 3), ir.Constant(flag, 1)])
+        return context.get_dummy_value()
+    return types.void(array, offset), codegen
 
 
 @contextmanager
@@ -340,6 +364,14 @@ def _one_cell_pair(w, w0, future, ramp, level, other, a, t0, t1):
             terms + terms2, t1 - t0)
 
 
+@njit(inline="always", **_FAST)
+def _one_cell_shared(w, w0, future, ramp, level, terms, a, t0, t1):
+    """``_one_cell`` for levels that land in the same cells as ``level`` (the same offset s) over the same points,
+    ``terms`` their terms (``_terms``) one after the other: the cost-to-go row is read once for all of them."""
+    (src, dif), _ = _terms(future, level, t0)
+    _blocks(w, future.value, future.diff, ramp, (uintp(w0 + t0), uintp(t0 - a), src, dif), terms, t1 - t0)
+
+
 @njit(**_FAST)
 def _three_cells(w, w0, future, ramp, level, a, t0, t1):
     """As ``_one_cell``, for a stretch whose landing cell moves by one either way within it."""
@@ -473,10 +505,12 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
     for q in range(q_lo, q_hi):
         a, b = seg[q, 0], seg[q, 2]
         for r in range(n_runs):
-            # A one-cell level waits for the next one over the same points, and the two are relaxed together.
-            # Typed, not literal, from the start: Numba would otherwise compile the callees once more for the
-            # literal values it meets first (as for every literal argument below).
+            # A one-cell level waits for the next one over the same points, and the two are relaxed together. Two
+            # that land in the same cells (nine pairs in ten) wait, as a twin, for a second such twin: four levels
+            # then read the cost-to-go row once. Typed, not literal, from the start: Numba would otherwise compile
+            # the callees once more for the literal values it meets first (as for every literal argument below).
             held, held_t0, held_t1 = np.int64(-1), np.int64(0), np.int64(0)
+            twin, twin_other, twin_t0, twin_t1, twin_s = np.int64(-1), np.int64(0), np.int64(0), np.int64(0), 0
             for j in range(n_lev):
                 start, stop = max(max(runs[r, 0], first[j]), a), min(runs[r, 1], b + 1)
                 if stop <= start:
@@ -493,8 +527,22 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
                 if case == 1.0:
                     _three_cells(w, w0, future, cells.ramp, level, a, t0, t1)
                 elif held >= 0 and held_t0 == t0 and held_t1 == t1:
-                    _one_cell_pair(w, w0, future, cells.ramp, _level(fuel, disp, fit, landing, q, held), level, a,
-                                   t0, t1)
+                    s = level[1]
+                    if int(fit[q, 3, held]) != s:
+                        _one_cell_pair(w, w0, future, cells.ramp, _level(fuel, disp, fit, landing, q, held), level,
+                                       a, t0, t1)
+                    elif twin >= 0 and twin_t0 == t0 and twin_t1 == t1 and twin_s == s:
+                        terms = (_level_terms(future, fuel, disp, fit, landing, q, twin, t0)
+                                 + _level_terms(future, fuel, disp, fit, landing, q, twin_other, t0)
+                                 + _level_terms(future, fuel, disp, fit, landing, q, held, t0)
+                                 + _terms(future, level, t0)[1])
+                        _one_cell_shared(w, w0, future, cells.ramp, level, terms, a, t0, t1)
+                        twin = -1
+                    else:
+                        if twin >= 0:
+                            _one_cell_twin(w, w0, future, cells.ramp, fuel, disp, fit, landing, q, twin, twin_other,
+                                           a, twin_t0, twin_t1)
+                        twin, twin_other, twin_t0, twin_t1, twin_s = held, j, t0, t1, s
                     held = -1
                 else:
                     if held >= 0:
@@ -503,6 +551,9 @@ def relax(w, w0, future, stages, landing, cells, scale, power_limits, scratch, v
                     held, held_t0, held_t1 = j, t0, t1
             if held >= 0:
                 _one_cell(w, w0, future, cells.ramp, _level(fuel, disp, fit, landing, q, held), a, held_t0, held_t1)
+            if twin >= 0:
+                _one_cell_twin(w, w0, future, cells.ramp, fuel, disp, fit, landing, q, twin, twin_other, a, twin_t0,
+                               twin_t1)
 
 
 @njit(**_FAST)
@@ -511,6 +562,20 @@ def _level(fuel, disp, fit, landing, q, j):
     quadratic coefficients)."""
     k, g, m = landing.k, landing.g, landing.m
     return fuel[k, g, m, j], int(fit[q, 3, j]), disp[3 * q, j], fit[q, 0, j], fit[q, 1, j]
+
+
+@njit(inline="always", **_FAST)
+def _level_terms(future, fuel, disp, fit, landing, q, j, t0):
+    """The terms (``_terms``) of level j over segment q from point t0."""
+    return _terms(future, _level(fuel, disp, fit, landing, q, j), t0)[1]
+
+
+@njit(inline="always", **_FAST)
+def _one_cell_twin(w, w0, future, ramp, fuel, disp, fit, landing, q, j, other, a, t0, t1):
+    """Levels j and ``other`` of segment q, which land in the same cells over [t0, t1), relaxed together."""
+    level = _level(fuel, disp, fit, landing, q, j)
+    terms = _terms(future, level, t0)[1] + _level_terms(future, fuel, disp, fit, landing, q, other, t0)
+    _one_cell_shared(w, w0, future, ramp, level, terms, a, t0, t1)
 
 
 @njit(**_FAST)
@@ -625,6 +690,9 @@ def backward_pass(inputs, cells, work):
     pad = np.int64(PAD)
     for k in range(n_steps - 1, -1, -1):
         next_layer = (k + 1) * layer
+        if k > 0:
+            _prefetch_step(fuel, k - 1)
+            _prefetch_step(stages.battery_power_w, k - 1)
         # First every landing without a start, then (the engine on after it was off) those with one: one call of
         # ``relax`` in the code, so that it is compiled into this kernel once.
         for landing_kind in range(2 if starts else 1):
@@ -665,6 +733,15 @@ def backward_pass(inputs, cells, work):
             _fill(value, out + PAD + n_soc, pad, INFEASIBLE)
             _combine(value, uintp(out + PAD), w_run, w_start, nowhere, prev // n_modes, prev % n_modes, mode_on,
                      n_soc, width, penalties)
+
+
+@njit(**_FAST)
+def _prefetch_step(table, k):
+    """Ask for the cache lines of step k of a stage table (N, G, M, J), float64."""
+    flat = table.reshape(-1)
+    slab = table.shape[1] * table.shape[2] * table.shape[3]
+    for n in range(0, slab, 8):
+        _prefetch(flat, uintp(k * slab + n))
 
 
 @njit(**_FAST)
