@@ -88,21 +88,35 @@ def _relaxed_by_definition(w, value, diff, ramp, level, a, t0, t1):
     return out
 
 
+N_POINTS = 260
+"""Grid points of the random rows the blocks are tested on."""
+
+
+def _relaxation(seed):
+    """A random generator, a random cost-to-go row (``_Future``) and the grid ramp."""
+    rng = np.random.default_rng(seed)
+    value, diff = _row(rng, N_POINTS)
+    return rng, kernels._Future(value, 0, diff, 0), _readable(np.arange(N_POINTS))
+
+
+def _stretch(rng, future, count):
+    """A random stretch of ``count`` points from t0, its segment's start a, and a random W over the grid near the
+    cost-to-go (both the grid points and the padded row)."""
+    t0 = int(rng.integers(0, N_POINTS - count + 1))
+    a = int(rng.integers(0, t0 + 1))
+    start = (future.value[PAD:PAD + N_POINTS] + rng.uniform(-5.0, 5.0, N_POINTS)).astype(np.float32)
+    return t0, a, start, np.concatenate([np.full(PAD, kernels.INFEASIBLE), start, np.full(PAD, kernels.INFEASIBLE)])
+
+
 @pytest.mark.parametrize("count", [1, 15, 16, 17, 31, 32, 33, 157, 200])
 def test_the_blocks_relax_by_their_definition_to_the_bit_and_pairs_as_two_singles(count):
-    rng = np.random.default_rng(count)
-    n = 260
-    value, diff = _row(rng, n)
-    future = kernels._Future(value, 0, diff, 0)
-    ramp = _readable(np.arange(n))
+    rng, future, ramp = _relaxation(count)
+    value, diff, n = future.value, future.diff, N_POINTS
     lowered_points = 0
     for _ in range(20):
-        t0 = int(rng.integers(0, n - count + 1))
-        a = int(rng.integers(0, t0 + 1))
+        t0, a, start, initial = _stretch(rng, future, count)
         level = (float(rng.uniform(0, 2)), int(rng.integers(-3, 4)), float(rng.uniform(0.2, 0.8)), 1e-4, 1e-7)
         other = (float(rng.uniform(0, 2)), int(rng.integers(-3, 4)), float(rng.uniform(0.2, 0.8)), -1e-4, 0.0)
-        start = (value[PAD:PAD + n] + rng.uniform(-5.0, 5.0, n)).astype(np.float32)
-        initial = np.concatenate([np.full(PAD, kernels.INFEASIBLE), start, np.full(PAD, kernels.INFEASIBLE)])
         w_pair, w_each = _readable(initial), _readable(initial)
         _pair(w_pair, future, ramp, level, other, a, t0, t0 + count)
         _single(w_each, future, ramp, level, a, t0, t0 + count)
@@ -122,20 +136,14 @@ def test_the_blocks_relax_by_their_definition_to_the_bit_and_pairs_as_two_single
 def test_levels_landing_in_the_same_cells_relax_together_as_one_at_a_time(count):
     """Two and four levels of one landing offset, the cost-to-go row read once for all, change W exactly as each
     level on its own does, and as the definition does."""
-    rng = np.random.default_rng(100 + count)
-    n = 260
-    value, diff = _row(rng, n)
-    future = kernels._Future(value, 0, diff, 0)
-    ramp = _readable(np.arange(n))
+    rng, future, ramp = _relaxation(100 + count)
+    value, diff, n = future.value, future.diff, N_POINTS
     lowered_points = 0
     for _ in range(10):
-        t0 = int(rng.integers(0, n - count + 1))
-        a = int(rng.integers(0, t0 + 1))
+        t0, a, start, initial = _stretch(rng, future, count)
         s = int(rng.integers(-3, 4))
         levels = tuple((float(rng.uniform(0, 2)), s, float(rng.uniform(0.2, 0.8)), float(rng.uniform(-1e-4, 1e-4)),
                         float(rng.uniform(-1e-7, 1e-7))) for _ in range(4))
-        start = (value[PAD:PAD + n] + rng.uniform(-5.0, 5.0, n)).astype(np.float32)
-        initial = np.concatenate([np.full(PAD, kernels.INFEASIBLE), start, np.full(PAD, kernels.INFEASIBLE)])
         w_two, w_four, w_each = _readable(initial), _readable(initial), _readable(initial)
         _shared_two(w_two, future, ramp, levels[:2], a, t0, t0 + count)
         _shared_four(w_four, future, ramp, levels, a, t0, t0 + count)

@@ -16,10 +16,10 @@ def _segments(axis: np.ndarray, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``grid_lookup.segment`` over an array: the same indices and weights, bit for bit (the weight's arithmetic is
     the same; the cell is the last breakpoint at or below x, as its bisection finds)."""
     i = np.clip(np.searchsorted(axis, x, side="right") - 1, 0, axis.size - 2)
+    # Off the table the edge cell's weight falls outside [0, 1] and is clamped to 0 or 1, as the compiled
+    # segment returns there; inside it is already within (and NaN stays NaN).
     with np.errstate(invalid="ignore"):
-        w = (x - axis[i]) / (axis[i + 1] - axis[i])
-    return np.where(x <= axis[0], 0, np.where(x >= axis[-1], axis.size - 2, i)), \
-        np.where(x <= axis[0], 0.0, np.where(x >= axis[-1], 1.0, w))
+        return i, np.clip((x - axis[i]) / (axis[i + 1] - axis[i]), 0.0, 1.0)
 
 
 @overload

@@ -123,8 +123,10 @@ def build_stage_tables(demand: DrivelineDemand, powertrain: Powertrain, torque_l
     required = crank + accessory
 
     on = mode_on[None, None, :]
-    e_min = np.where(on, engine.min_torque_nm(speed), 0.0)
-    e_max = np.where(on, engine.max_torque_nm(speed), 0.0)
+    # Looked up only where the engine runs (half the lookups for a hybrid); zero where it is off.
+    e_min, e_max = np.zeros_like(speed), np.zeros_like(speed)
+    e_min[..., mode_on] = engine.min_torque_nm(speed[..., mode_on])
+    e_max[..., mode_on] = engine.max_torque_nm(speed[..., mode_on])
     m_max = motor.max_torque_nm(speed) if motor is not None else np.zeros_like(speed)
     lo = np.maximum(-m_max, required - e_max)
     hi = np.minimum(m_max, np.maximum(required - e_min, 0.0))
