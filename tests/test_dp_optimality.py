@@ -15,6 +15,7 @@ import pytest
 from hevcore.control import rule
 from hevcore.cycles import STEP_S, get_cycle
 from hevcore.dp import solve
+from hevcore.dp.kernel_inputs import grid_battery
 from hevcore.dp.solver import set_up
 from hevcore.powertrain import configure, hybrid
 from tests.oracles.numpy_dp import numpy_solve
@@ -213,6 +214,24 @@ def test_numpy_oracle_agrees_where_the_path_meets_the_window_edge(settings):
     trip = get_cycle("cmap-4113492_1-t01")
     gap = _relative_gap(trip.speed_mps, hybrid(5), settings)
     assert gap <= 1e-6, f"compiled and NumPy optima differ by {100 * gap:.4f} %"
+
+
+@pytest.mark.slow
+def test_numpy_oracle_agrees_where_regeneration_exceeds_a_small_packs_charge_limit(settings):
+    """The 40 kW motor on a 0.6 kWh pack over US06's first 200 s regenerates more than the pack takes, and with a
+    start's power added some of those levels come within the limit: they exist for a landing with a start and not
+    without, where the kernels relax a start only where W without one says it could win. The optima agree."""
+    speed, car = get_cycle("us06").speed_mps[:200], hybrid(40, battery_kwh=0.6)
+    inputs = set_up(speed, car, settings).inputs
+    cells = grid_battery(inputs.battery, inputs.grid)
+    stages = inputs.stages
+    used = stages.levels[..., None] > np.arange(stages.battery_power_w.shape[3])
+    power = stages.battery_power_w[:, :, stages.mode_on][used[:, :, stages.mode_on]]
+    brought_within = (power < cells.min_power_all_w) & (power + inputs.penalties.start_power_w
+                                                          >= cells.min_power_w.min())
+    assert np.count_nonzero(brought_within) > 100, "the case this test is for does not arise"
+    gap = _relative_gap(speed, car, settings)
+    assert gap <= 1e-9, f"compiled and NumPy optima differ by {100 * gap:.6f} %"
 
 
 @pytest.mark.parametrize("motor_kw", [5, 12, 40])
