@@ -16,6 +16,7 @@ import pandas as pd
 import plotly.graph_objects as go
 from plotly.subplots import make_subplots
 
+from dashboard.figures import sankey_layout
 from dashboard.figures.frame import TICK_LABELS
 from dashboard.style import (AXIS, BLUE, GREY, PURPLE, QUANTITY_COLOURS, SEQUENTIAL, SKY_BLUE, SOURCE_COLOURS,
                              VERMILLION, grams, powertrain_colour)
@@ -29,6 +30,10 @@ SMALLEST_SHOWN = 0.005
 """Flows under this share of the fuel's energy are left out of the pictures (they are in the numbers)."""
 LABELLED = 0.01
 """Nodes under this share of the fuel's energy carry no label (their hover still names them)."""
+SANKEY_FIGURE_PX = 1000
+"""Height of the figure of the two Sankey diagrams."""
+NODE_PAD_PX, NODE_PX = 18, 20
+"""Space between the nodes of a Sankey diagram's column, and their width."""
 
 LOSS_GREY, DRIVELINE_GREY = "#c8c8c8", "#8c8c8c"
 ROAD, KINETIC, BRAKES = BLUE, SKY_BLUE, VERMILLION
@@ -86,24 +91,26 @@ def shown_flows(flows: ef.EnergyFlows) -> dict[tuple[str, str], float]:
     return {link: j for link, j in shown.items() if j >= SMALLEST_SHOWN * flows.fuel_j}
 
 
-def sankey_trace(flows: ef.EnergyFlows, domain: dict) -> go.Sankey:
-    """One trip's energy flows as a Sankey diagram; node labels give each part's share of the fuel's energy."""
+def sankey_nodes(links: dict[tuple[str, str], float]) -> list[str]:
+    """The nodes of the shown flows (``shown_flows``), in the order plotly is given them."""
+    return sorted({name for link in links for name in link}, key=list(COLOURS).index)
+
+
+def sankey_trace(flows: ef.EnergyFlows, domain: dict, height_px: float) -> go.Sankey:
+    """One trip's energy flows as a Sankey diagram ``height_px`` high; node labels give each part's share of the
+    fuel's energy, and the nodes are placed so that the labels keep apart (``dashboard.figures.sankey_layout``)."""
     links = shown_flows(flows)
-    nodes = sorted({name for link in links for name in link}, key=list(COLOURS).index)
+    nodes = sankey_nodes(links)
     index = {name: i for i, name in enumerate(nodes)}
-    size = defaultdict(float)
-    into, out = defaultdict(float), defaultdict(float)
-    for (source, target), j in links.items():
-        out[source] += j
-        into[target] += j
-    for name in nodes:
-        size[name] = max(into[name], out[name])
+    size = sankey_layout.node_sizes(nodes, links)
     share = {name: size[name] / flows.fuel_j for name in nodes}
+    labels = [f"{name} {PERCENT * share[name]:.0f} %" if share[name] >= LABELLED and name not in UNLABELLED else ""
+              for name in nodes]
+    x, y = sankey_layout.node_positions(nodes, links, labels, height_px, NODE_PAD_PX, FONT_PX, NODE_PX)
     return go.Sankey(
         domain=domain, arrangement="snap", valueformat=".0f", valuesuffix=" kJ",
-        node={"label": [f"{name} {PERCENT * share[name]:.0f} %" if share[name] >= LABELLED and name not in UNLABELLED
-                        else "" for name in nodes],
-              "color": [COLOURS[name] for name in nodes], "pad": 18, "thickness": 20, "line": {"width": 0},
+        node={"label": labels, "x": x, "y": y, "color": [COLOURS[name] for name in nodes], "pad": NODE_PAD_PX,
+              "thickness": NODE_PX, "line": {"width": 0},
               "customdata": [f"{name}, {PERCENT * share[name]:.1f} % of the fuel" for name in nodes],
               "hovertemplate": "%{customdata}: %{value}<extra></extra>"},
         link={"source": [index[s] for s, _ in links], "target": [index[t] for _, t in links],
@@ -117,13 +124,15 @@ def energy_sankey_figure(icev: ef.EnergyFlows, hybrid: ef.EnergyFlows, hybrid_na
     fuel (approximately: plotly fits a diagram to its panel by its tallest column)."""
     scale = hybrid.fuel_j / icev.fuel_j
     top, gap = 0.47, 0.06
-    fig = go.Figure([sankey_trace(icev, {"x": [0, 1], "y": [1 - top, 1]}),
-                     sankey_trace(hybrid, {"x": [0, 1], "y": [top * (1 - scale), top]})])
+    margin = {"l": 10, "r": 10, "t": 40, "b": 10}
+    plot_px = SANKEY_FIGURE_PX - margin["t"] - margin["b"]
+    fig = go.Figure([sankey_trace(icev, {"x": [0, 1], "y": [1 - top, 1]}, top * plot_px),
+                     sankey_trace(hybrid, {"x": [0, 1], "y": [top * (1 - scale), top]}, top * scale * plot_px)])
     for y, name, flows in ((1.0, "ICEV", icev), (top + gap / 3, hybrid_name, hybrid)):
         fig.add_annotation(text=f"<b>{name}</b>: fuel {flows.fuel_j / 1e6:.1f} MJ", x=0, y=y, xref="paper",
                            yref="paper", xanchor="left", yanchor="bottom", showarrow=False,
                            font={"size": FONT_PX + 2})
-    fig.update_layout(height=1000, margin={"l": 10, "r": 10, "t": 40, "b": 10})
+    fig.update_layout(height=SANKEY_FIGURE_PX, margin=margin)
     return _large(fig)
 
 
