@@ -9,8 +9,8 @@ from dashboard import teaching_figures as tf
 from dashboard.figures import sankey_layout as sl
 from hevcore.analysis.energy_flows import energy_flows
 
-SCREEN_1280_PX = 1110.0
-"""Width of the diagrams on a 1280 px wide screen."""
+SCREEN_1024_PX = 850.0
+"""Width of the diagrams on a 1024 px wide screen."""
 
 
 def test_columns_follow_the_longest_path_and_every_end_is_in_the_last():
@@ -27,7 +27,9 @@ def _diagram(flows, height_px: float):
     names = tf.sankey_nodes(links)
     column = sl.columns(names, links)
     line = {name: sl.LINE_EM * tf.FONT_PX for name, label in zip(names, trace.node.label) if label}
-    top, height = sl.vertical_positions(names, links, column, height_px, tf.NODE_PAD_PX, line)
+    _, height = sl.vertical_positions(names, links, column, height_px, tf.NODE_PAD_PX, line)
+    # Where the nodes are drawn: their centres as handed to plotly.js.
+    top = {name: share * height_px - height[name] / 2 for name, share in zip(names, trace.node.y)}
     return names, links, list(trace.node.label), list(trace.node.x), list(trace.node.y), column, top, height
 
 
@@ -55,8 +57,8 @@ def _overlaps(names, labels, x, column, top, height, width_px: float) -> list[st
 @pytest.mark.parametrize("motor_kw", [12, 40])
 def test_the_labels_keep_clear_of_each_other_and_of_the_nodes(optimum, motor_kw):
     icev, hybrid = energy_flows(optimum("urban", 0)), energy_flows(optimum("urban", motor_kw))
-    for flows, width_px in ((icev, sl.DESIGN_WIDTH_PX), (hybrid, SCREEN_1280_PX)):
-        names, links, labels, x, y, column, top, height = _diagram(flows, 440.0)
+    for flows, width_px in ((icev, sl.DESIGN_WIDTH_PX), (hybrid, SCREEN_1024_PX)):
+        names, links, labels, x, y, column, top, height = _diagram(flows, 446.0 if flows is icev else 357.0)
         assert _overlaps(names, labels, x, column, top, height, width_px) == []
         # plotly.js leaves a node where it would put it if a coordinate is 0: none is.
         assert all(0 < share < 1 for share in x + y)
@@ -66,7 +68,7 @@ def test_the_labels_keep_clear_of_each_other_and_of_the_nodes(optimum, motor_kw)
         assert by_column[0][1] == pytest.approx(tf.NODE_PX / 2 / sl.DESIGN_WIDTH_PX)
         assert by_column[-1][1] == pytest.approx(1 - tf.NODE_PX / 2 / sl.DESIGN_WIDTH_PX)
     # Without the layout, plotly.js spaces the columns evenly: the ICEV's labels then overlap at the design width.
-    names, links, labels, x, y, column, top, height = _diagram(icev, 440.0)
+    names, links, labels, x, y, column, top, height = _diagram(icev, 446.0)
     last = max(column.values())
     even = [(tf.NODE_PX / 2 + column[n] * (sl.DESIGN_WIDTH_PX - tf.NODE_PX) / last) / sl.DESIGN_WIDTH_PX
             for n in names]
@@ -93,8 +95,12 @@ def test_the_nodes_of_a_column_keep_apart_within_the_diagram(optimum, height_px)
             if lines_fit and {above, below} <= labelled:
                 middles = top[below] + height[below] / 2 - top[above] - height[above] / 2
                 assert middles >= line - 1e-9, f"{above} and {below} share a line"
-    for name, share in zip(names, y):
-        assert share == pytest.approx((top[name] + height[name] / 2) / height_px)
+    # d3-sankey's stacking, nodes moved off the last column's lines by at most MOVE_LINES lines (or pushed by one).
+    relaxed, _ = sl.vertical_positions(names, links, column, height_px, tf.NODE_PAD_PX,
+                                       dict.fromkeys(labelled, line))
+    moved = [name for name in names if abs(top[name] - relaxed[name]) > 1e-6]
+    assert len(moved) <= 4
+    assert all(abs(top[name] - relaxed[name]) <= 2 * sl.MOVE_LINES * line for name in moved)
 
 
 def test_the_figure_hands_plotly_a_position_for_every_node(optimum):
