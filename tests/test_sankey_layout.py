@@ -49,7 +49,9 @@ def _overlaps(names, labels, x, column, top, height, width_px: float) -> list[st
     found = []
     for (a, kind_a), (x0, x1, y0, y1) in boxes.items():
         for (b, kind_b), (u0, u1, v0, v1) in boxes.items():
-            if kind_a == "label" and column[a] != column[b] and x0 < u1 and u0 < x1 and y0 < v1 and v0 < y1:
+            # A pixel of slack: a line is 1.25 em, more than its letters.
+            if kind_a == "label" and column[a] != column[b] and x0 < u1 - 1 and u0 < x1 - 1 and y0 < v1 - 1 \
+                    and v0 < y1 - 1:
                 found.append(f"{a}'s label runs into {b}'s {kind_b}")
     return found
 

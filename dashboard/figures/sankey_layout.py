@@ -5,8 +5,8 @@ column, where the label goes to the left. On the How it works page the last colu
 names, and the column before it the kinetic energy or the generator: their labels met at every width up to about
 1300 px. Here the columns are spaced by what their labels need (the gap before the last column holds a label from
 each side where two would share a line), and the nodes are stacked in each column near the middle of what they
-connect to, as plotly.js would, then a node whose label would reach the last column's labels moved, a little, off
-their lines; the positions are handed to plotly.js (``node.x``, ``node.y``).
+connect to, as plotly.js would, then a node whose label would reach the nodes or labels of a column further right
+moved, a little, off their lines; the positions are handed to plotly.js (``node.x``, ``node.y``).
 
 Pure functions: names, flows and sizes in, positions out.
 """
@@ -29,7 +29,7 @@ is 0."""
 LINE_EM = 1.25
 """Height of a line of label, in ems."""
 MOVE_LINES = 2.0
-"""Farthest a node is moved to keep its label off the last column's labels, in lines."""
+"""Farthest a node is moved to keep its label off the nodes and labels further right, in lines."""
 DESIGN_WIDTH_PX = 740.0
 """Width the columns are spaced for: the diagrams' on an 800 px wide screen. Wider, the diagram spreads out, and
 whatever kept clear at this width keeps clear."""
@@ -141,33 +141,40 @@ def _keep_apart(names: list[str], top: dict[str, float], height: Mapping[str, fl
         top[above] = min(top[above], top[below] - gap(above, below) - height[above])
 
 
-def clear_of_the_last_labels(column: Mapping[str, int], labels: Mapping[str, str], top: dict[str, float],
-                             height: Mapping[str, float], font_px: float, thickness_px: float, width_px: float,
-                             height_px: float, pad_px: float) -> None:
-    """Move a labelled node, by at most ``MOVE_LINES`` lines, to where its label shares no line with a label of the
-    last column, if at even spacing of the columns over ``width_px`` its label would reach theirs (a label on each
-    side of one gap, such as the generator's and the aerodynamic drag's, needs the room of both); its column then
-    kept apart again. Changes ``top`` in place."""
+def clear_of_the_labels_ahead(column: Mapping[str, int], labels: Mapping[str, str], top: dict[str, float],
+                              height: Mapping[str, float], font_px: float, thickness_px: float, width_px: float,
+                              height_px: float, pad_px: float) -> None:
+    """Move a labelled node, by at most ``MOVE_LINES`` lines, to where its label shares no line with the nodes and
+    labels further right that it would reach with the columns evenly spaced over ``width_px`` (two labels on one
+    line, such as the generator's and the aerodynamic drag's across the last gap, need the room of both); columns
+    from the right, each then kept apart again. Changes ``top`` in place."""
     last = max(column.values(), default=0)
     if last == 0:
         return
-    line = LINE_EM * font_px
-    even = (width_px - thickness_px) / last
-    ends = [(top[n] + height[n] / 2 - line / 2, top[n] + height[n] / 2 + line / 2)
-            for n in column if column[n] == last and labels[n]]
-    widest_end = max((label_px(labels[n], font_px) for n in column if column[n] == last and labels[n]), default=0.0)
+    half, line = thickness_px / 2, LINE_EM * font_px
+    centre = {c: half + c * (width_px - thickness_px) / last for c in range(last + 1)}
+    wide = {n: label_px(labels[n], font_px) + LABEL_GAP_PX if labels[n] else 0.0 for n in column}
+
+    def occupied(v: str) -> list[tuple[float, float, float, float]]:
+        """v's node and label as (left, right, top, bottom), px."""
+        x, middle = centre[column[v]], top[v] + height[v] / 2
+        parts = [(x - half, x + half, top[v], top[v] + height[v])]
+        if wide[v]:
+            left = x - half - wide[v] if column[v] == last else x + half
+            parts.append((left, left + wide[v], middle - line / 2, middle + line / 2))
+        return parts
+
     lines = {n: line for n in column if labels[n]}
     for c in range(last - 1, -1, -1):
         names = [n for n in column if column[n] == c]
-        for u in names:
-            reach = c * even + thickness_px + label_px(labels[u], font_px) + 2 * LABEL_GAP_PX
-            if not labels[u] or reach < last * even - widest_end:
-                continue
+        for u in (n for n in names if labels[n]):
+            start, end = centre[c] + half, centre[c] + half + wide[u]
+            ahead = [(low, high) for v in column if column[v] > c
+                     for left, right, low, high in occupied(v) if left < end and start < right]
             middle = top[u] + height[u] / 2
-            clear = [y for y in [middle, *(lo - line / 2 for lo, _ in ends), *(hi + line / 2 for _, hi in ends)]
-                     if all(y + line / 2 <= lo or hi <= y - line / 2 for lo, hi in ends)
-                     and abs(y - middle) <= MOVE_LINES * line
-                     and height[u] / 2 <= y <= height_px - height[u] / 2]
+            clear = [y for y in [middle, *(low - line / 2 for low, _ in ahead), *(high + line / 2 for _, high in ahead)]
+                     if all(y + line / 2 <= low or high <= y - line / 2 for low, high in ahead)
+                     and abs(y - middle) <= MOVE_LINES * line and height[u] / 2 <= y <= height_px - height[u] / 2]
             if clear:
                 top[u] = min(clear, key=lambda y: abs(y - middle)) - height[u] / 2
         _keep_apart(names, top, height, height_px, pad_px, lines)
@@ -229,8 +236,8 @@ def node_positions(nodes: Sequence[str], links: Mapping[tuple[str, str], float],
     column = columns(nodes, links)
     line = {name: LINE_EM * font_px for name, label in zip(nodes, labels) if label}
     top, height = vertical_positions(nodes, links, column, height_px, pad_px, line)
-    clear_of_the_last_labels(column, dict(zip(nodes, labels)), top, height, font_px, thickness_px, DESIGN_WIDTH_PX,
-                             height_px, pad_px)
+    clear_of_the_labels_ahead(column, dict(zip(nodes, labels)), top, height, font_px, thickness_px,
+                              DESIGN_WIDTH_PX, height_px, pad_px)
     last = max(column.values(), default=0)
     if last == 0:
         x = {0: 0.5}
