@@ -122,23 +122,26 @@ def _keep_apart(names: list[str], top: dict[str, float], height: Mapping[str, fl
     where the last would leave the diagram (d3-sankey's collision rule)."""
     names.sort(key=lambda name: top[name])
 
-    def label_gap(above: str, below: str) -> float:
-        lines = (line_px[above] + line_px[below]) / 2 if above in line_px and below in line_px else 0.0
-        return max(pad_px, lines - (height[above] + height[below]) / 2)
-
-    def pad_gap(above: str, below: str) -> float:
-        return pad_px
+    def gap(above: str, below: str, lines: Mapping[str, float]) -> float:
+        both = (lines[above] + lines[below]) / 2 if above in lines and below in lines else 0.0
+        return max(pad_px, both - (height[above] + height[below]) / 2)
 
     if not names:
         return
-    fits = sum(height[n] for n in names) + sum(label_gap(a, b) for a, b in zip(names, names[1:])) <= height_px
-    gap = label_gap if fits else pad_gap
+    if sum(height[n] for n in names) + sum(gap(a, b, line_px) for a, b in zip(names, names[1:])) > height_px:
+        line_px = {}
     top[names[0]] = max(top[names[0]], 0.0)
     for above, below in zip(names, names[1:]):
-        top[below] = max(top[below], top[above] + height[above] + gap(above, below))
+        top[below] = max(top[below], top[above] + height[above] + gap(above, below, line_px))
     top[names[-1]] = min(top[names[-1]], height_px - height[names[-1]])
     for above, below in zip(names[-2::-1], names[::-1]):
-        top[above] = min(top[above], top[below] - gap(above, below) - height[above])
+        top[above] = min(top[above], top[below] - gap(above, below, line_px) - height[above])
+
+
+def _line(name: str, top: Mapping[str, float], height: Mapping[str, float], line_px: float) -> tuple[float, float]:
+    """Top and bottom of the line of ``name``'s label, centred on its node, px."""
+    middle = top[name] + height[name] / 2
+    return middle - line_px / 2, middle + line_px / 2
 
 
 def clear_of_the_labels_ahead(column: Mapping[str, int], labels: Mapping[str, str], top: dict[str, float],
@@ -157,11 +160,11 @@ def clear_of_the_labels_ahead(column: Mapping[str, int], labels: Mapping[str, st
 
     def occupied(v: str) -> list[tuple[float, float, float, float]]:
         """v's node and label as (left, right, top, bottom), px."""
-        x, middle = centre[column[v]], top[v] + height[v] / 2
+        x = centre[column[v]]
         parts = [(x - half, x + half, top[v], top[v] + height[v])]
         if wide[v]:
             left = x - half - wide[v] if column[v] == last else x + half
-            parts.append((left, left + wide[v], middle - line / 2, middle + line / 2))
+            parts.append((left, left + wide[v], *_line(v, top, height, line)))
         return parts
 
     lines = {n: line for n in column if labels[n]}
@@ -193,8 +196,7 @@ def column_centres_px(column: Mapping[str, int], labels: Mapping[str, str], top:
     half = thickness_px / 2
 
     def line(name: str) -> tuple[float, float]:
-        middle = top[name] + height[name] / 2
-        return middle - LINE_EM / 2 * font_px, middle + LINE_EM / 2 * font_px
+        return _line(name, top, height, LINE_EM * font_px)
 
     def bar(name: str) -> tuple[float, float]:
         return top[name], top[name] + height[name]
@@ -234,18 +236,18 @@ def node_positions(nodes: Sequence[str], links: Mapping[tuple[str, str], float],
     room, as much nearer to the tightest spacing they allow as it takes; where even that is too wide, at the
     tightest spacing squeezed to the width."""
     column = columns(nodes, links)
-    line = {name: LINE_EM * font_px for name, label in zip(nodes, labels) if label}
+    label = dict(zip(nodes, labels))
+    line = {name: LINE_EM * font_px for name in nodes if label[name]}
     top, height = vertical_positions(nodes, links, column, height_px, pad_px, line)
-    clear_of_the_labels_ahead(column, dict(zip(nodes, labels)), top, height, font_px, thickness_px,
-                              DESIGN_WIDTH_PX, height_px, pad_px)
+    clear_of_the_labels_ahead(column, label, top, height, font_px, thickness_px, DESIGN_WIDTH_PX, height_px, pad_px)
     last = max(column.values(), default=0)
     if last == 0:
         x = {0: 0.5}
     else:
         half = thickness_px / 2
         room = DESIGN_WIDTH_PX - thickness_px
-        tight, even = (column_centres_px(column, dict(zip(nodes, labels)), top, height, font_px, thickness_px,
-                                         spacing) for spacing in (0.0, room / last))
+        tight, even = (column_centres_px(column, label, top, height, font_px, thickness_px, spacing)
+                       for spacing in (0.0, room / last))
         # Between two placements that keep the labels apart, any placement does: the constraints are linear.
         share = min(max((room + half - tight[last]) / (even[last] - tight[last]), 0.0), 1.0) \
             if even[last] > tight[last] else 1.0
